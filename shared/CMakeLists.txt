@@ -1,0 +1,5 @@
+# Code common to camera (firmware/) and gateway (gateway/): one body of step code for both sides.
+add_subdirectory(config)
+add_subdirectory(geometry)
+add_subdirectory(camera)
+add_subdirectory(robot)

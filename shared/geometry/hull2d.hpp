@@ -1,0 +1,21 @@
+#pragma once
+// 2D convex hull of integer pixel coordinates (silhouettes). Monotone chain, no heap.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace vigil::geo {
+
+struct Pixel {
+  std::int32_t x = 0;
+  std::int32_t y = 0;
+  friend bool operator==(const Pixel&, const Pixel&) = default;
+};
+
+// Writes the hull's corner pixels in counter-clockwise order (image coordinates, y down: the
+// order is counter-clockwise as seen with y up) into out and returns their count; collinear
+// points on edges are dropped. points is reordered (sorted) in place. out.size() must be at
+// least points.size() + 1. Degenerate input: 1 point -> 1, collinear -> its 2 end points.
+std::size_t hull2d(std::span<Pixel> points, std::span<Pixel> out);
+
+}  // namespace vigil::geo

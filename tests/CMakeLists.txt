@@ -1,0 +1,3 @@
+# Tests mirror the source tree.
+add_subdirectory(shared)
+add_subdirectory(hal)

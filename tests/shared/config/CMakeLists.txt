@@ -1,0 +1,1 @@
+vigil_module_tests(config DEPS vigil_config)

@@ -1,0 +1,1 @@
+vigil_module_tests(robot DEPS vigil_robot vigil_robot_urdf)
