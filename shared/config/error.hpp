@@ -25,7 +25,10 @@ class Error : public std::runtime_error {
   static std::string format(const std::string& file, int line, const std::string& key,
                             const std::string& reason) {
     std::string s = file;
-    if (line > 0) s += ":" + std::to_string(line);
+    if (line > 0) {
+      s += ':';
+      s += std::to_string(line);
+    }
     s += ": ";
     if (!key.empty()) s += key + ": ";
     return s + reason;

@@ -65,10 +65,23 @@ class Polytope {
   std::size_t plane_count_ = 0;
 };
 
+namespace detail {
+// Storage is a base listed before Polytope so it is constructed before Polytope points into it.
 template <std::size_t MaxVertices, std::size_t MaxPlanes>
-class FixedPolytope final : public Polytope {
+struct PolytopeStorage {
+  std::array<Vec3, MaxVertices> vbuf;
+  std::array<Plane, MaxPlanes> pbuf;
+};
+}  // namespace detail
+
+template <std::size_t MaxVertices, std::size_t MaxPlanes>
+class FixedPolytope final : private detail::PolytopeStorage<MaxVertices, MaxPlanes>,
+                            public Polytope {
+  using Storage = detail::PolytopeStorage<MaxVertices, MaxPlanes>;
+
  public:
-  FixedPolytope() : Polytope(vbuf_.data(), MaxVertices, pbuf_.data(), MaxPlanes) {}
+  FixedPolytope()
+      : Storage{}, Polytope(Storage::vbuf.data(), MaxVertices, Storage::pbuf.data(), MaxPlanes) {}
   FixedPolytope(const FixedPolytope& o) : FixedPolytope() { assign(o); }
   FixedPolytope& operator=(const FixedPolytope& o) {
     assign(o);
@@ -78,10 +91,6 @@ class FixedPolytope final : public Polytope {
     assign(o);
     return *this;
   }
-
- private:
-  std::array<Vec3, MaxVertices> vbuf_;
-  std::array<Plane, MaxPlanes> pbuf_;
 };
 
 }  // namespace vigil::geo
