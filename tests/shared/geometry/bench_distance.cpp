@@ -1,0 +1,289 @@
+// Benchmark of the GJK distance against fcl::distance on the same random pairs in the same run:
+// capsule vs 40-vertex polytope (the pipeline's robot-link vs object-hull query), plus quick
+// sphere-box and capsule-capsule cases. Prints medians, the ratio and heap allocations per call.
+#define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definition
+// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include "tests/support/alloc_counter.hpp"
+#pragma GCC diagnostic pop
+
+#include <benchmark/benchmark.h>
+#include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
+
+#include <fcl/fcl.h>
+#include <array>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#include "shared/geometry/distance.hpp"
+#pragma GCC diagnostic pop
+
+namespace {
+
+using namespace vigil::geo;
+
+constexpr int kPairs = 256;
+constexpr int kHullVertices = 40;
+using Hull = FixedPolytope<kHullVertices, 2 * kHullVertices>;
+
+// Our shape and FCL's copy of it.
+template <typename Shape>
+struct Twin {
+  Shape ours;
+  std::shared_ptr<fcl::CollisionGeometryd> fcl;
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+};
+
+class Factory {
+ public:
+  explicit Factory(unsigned seed) : gen_(seed) {}
+  double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(gen_); }
+  Vec3 point(double r) { return {uniform(-r, r), uniform(-r, r), uniform(-r, r)}; }
+  Mat3 rotation() {
+    std::normal_distribution<> g;
+    return Eigen::Quaterniond(g(gen_), g(gen_), g(gen_), g(gen_)).normalized().matrix();
+  }
+
+  void capsule(Twin<Capsule>& t, const Vec3& centre) {
+    const Vec3 axis = rotation().col(0);
+    const double length = uniform(0.2, 0.6);
+    t.ours = {centre - 0.5 * length * axis, centre + 0.5 * length * axis, uniform(0.05, 0.15)};
+    t.fcl = std::make_shared<fcl::Capsuled>(t.ours.radius, length);  // FCL: centred, along z
+    t.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).matrix();
+    t.pose.translation() = centre;
+  }
+  void sphere(Twin<Sphere>& t, const Vec3& centre) {
+    t.ours = {centre, uniform(0.05, 0.3)};
+    t.fcl = std::make_shared<fcl::Sphered>(t.ours.radius);
+    t.pose.translation() = centre;
+  }
+  void box(Twin<Box>& t) {
+    t.ours.pose.linear() = rotation();
+    t.ours.pose.translation() = point(0.2);
+    t.ours.half_extents = {uniform(0.1, 0.4), uniform(0.1, 0.4), uniform(0.1, 0.4)};
+    t.fcl = std::make_shared<fcl::Boxd>(2.0 * t.ours.half_extents);
+    t.pose = t.ours.pose;
+  }
+  // 40 points on a random ellipsoid: all are hull vertices. Faces from qhull for FCL's Convex.
+  void hull(Twin<Hull>& t) {
+    const Mat3 frame = rotation();
+    const Vec3 radii(uniform(0.15, 0.5), uniform(0.15, 0.5), uniform(0.15, 0.5));
+    const Vec3 centre = point(0.2);
+    std::normal_distribution<> g;
+    std::vector<double> coords;
+    auto vertices = std::make_shared<std::vector<Vec3>>();
+    for (int i = 0; i < kHullVertices; ++i) {
+      const Vec3 p =
+          centre + frame * Vec3(g(gen_), g(gen_), g(gen_)).normalized().cwiseProduct(radii);
+      vertices->push_back(p);
+      coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+    }
+    qhT qh;
+    qh_zero(&qh, stderr);
+    char options[] = "qhull Qt";
+    if (qh_new_qhull(&qh, 3, kHullVertices, coords.data(), False, options, nullptr, stderr) != 0 ||
+        qh.num_vertices != kHullVertices) {
+      throw std::runtime_error("qhull failed on the benchmark hull");
+    }
+    auto faces = std::make_shared<std::vector<int>>();
+    int face_count = 0;
+    for (facetT* f = qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
+      std::array<int, 3> tri{};
+      for (int k = 0; k < 3; ++k) {
+        tri[static_cast<std::size_t>(k)] =
+            qh_pointid(&qh, static_cast<vertexT*>(SETelem_(f->vertices, k))->point);
+      }
+      const Vec3 normal(f->normal[0], f->normal[1], f->normal[2]);
+      const auto& v = *vertices;
+      if ((v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).dot(normal) < 0.0) {
+        std::swap(tri[1], tri[2]);
+      }
+      faces->insert(faces->end(), {3, tri[0], tri[1], tri[2]});
+      t.ours.push_plane({normal, -f->offset});
+      ++face_count;
+    }
+    qh_freeqhull(&qh, !qh_ALL);
+    int curlong = 0;
+    int totlong = 0;
+    qh_memfreeshort(&qh, &curlong, &totlong);
+    for (const Vec3& p : *vertices)
+      t.ours.push_vertex(p);
+    t.fcl = std::make_shared<fcl::Convexd>(vertices, face_count, faces);
+  }
+  // A point 0.4 .. 1.5 m from the origin, so that most pairs are separated (the common case).
+  Vec3 around() { return rotation().col(0) * uniform(0.4, 1.5); }
+
+ private:
+  std::mt19937 gen_;
+};
+
+template <typename A, typename B>
+struct PairSet {
+  std::vector<Twin<A>> a{kPairs};
+  std::vector<Twin<B>> b{kPairs};
+};
+
+const PairSet<Capsule, Hull>& capsule_hull_pairs() {
+  static const PairSet<Capsule, Hull> set = [] {
+    PairSet<Capsule, Hull> s;
+    Factory f(1);
+    for (int i = 0; i < kPairs; ++i) {
+      f.capsule(s.a[i], f.around());
+      f.hull(s.b[i]);
+    }
+    return s;
+  }();
+  return set;
+}
+
+const PairSet<Sphere, Box>& sphere_box_pairs() {
+  static const PairSet<Sphere, Box> set = [] {
+    PairSet<Sphere, Box> s;
+    Factory f(2);
+    for (int i = 0; i < kPairs; ++i) {
+      f.sphere(s.a[i], f.around());
+      f.box(s.b[i]);
+    }
+    return s;
+  }();
+  return set;
+}
+
+const PairSet<Capsule, Capsule>& capsule_capsule_pairs() {
+  static const PairSet<Capsule, Capsule> set = [] {
+    PairSet<Capsule, Capsule> s;
+    Factory f(3);
+    for (int i = 0; i < kPairs; ++i) {
+      f.capsule(s.a[i], f.around());
+      f.capsule(s.b[i], f.point(0.2));
+    }
+    return s;
+  }();
+  return set;
+}
+
+void count_allocations(benchmark::State& state, const vigil::test::AllocationScope& scope) {
+  state.counters["allocs_per_call"] =
+      static_cast<double>(scope.count()) / static_cast<double>(state.iterations());
+}
+
+template <typename A, typename B>
+void run_ours(benchmark::State& state, const PairSet<A, B>& set) {
+  std::size_t i = 0;
+  const vigil::test::AllocationScope scope;
+  for (auto _ : state) {
+    const DistanceResult r = distance(&set.a[i].ours, &set.b[i].ours);
+    benchmark::DoNotOptimize(r);
+    i = (i + 1) % kPairs;
+  }
+  count_allocations(state, scope);
+}
+
+// FCL as the pipeline would call it: nearest points wanted, libccd solver, default tolerance.
+template <typename A, typename B>
+void run_fcl(benchmark::State& state, const PairSet<A, B>& set) {
+  fcl::DistanceRequestd request;
+  request.enable_nearest_points = true;
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  std::size_t i = 0;
+  const vigil::test::AllocationScope scope;
+  for (auto _ : state) {
+    fcl::DistanceResultd result;
+    fcl::distance(set.a[i].fcl.get(), set.a[i].pose, set.b[i].fcl.get(), set.b[i].pose, request,
+                  result);
+    benchmark::DoNotOptimize(result);
+    i = (i + 1) % kPairs;
+  }
+  count_allocations(state, scope);
+}
+
+void BM_Ours_CapsuleHull40(benchmark::State& s) {
+  run_ours(s, capsule_hull_pairs());
+}
+void BM_Fcl_CapsuleHull40(benchmark::State& s) {
+  run_fcl(s, capsule_hull_pairs());
+}
+void BM_Ours_SphereBox(benchmark::State& s) {
+  run_ours(s, sphere_box_pairs());
+}
+void BM_Fcl_SphereBox(benchmark::State& s) {
+  run_fcl(s, sphere_box_pairs());
+}
+void BM_Ours_CapsuleCapsule(benchmark::State& s) {
+  run_ours(s, capsule_capsule_pairs());
+}
+void BM_Fcl_CapsuleCapsule(benchmark::State& s) {
+  run_fcl(s, capsule_capsule_pairs());
+}
+
+constexpr int kRepetitions = 9;
+#define VIGIL_BENCH(fn)              \
+  BENCHMARK(fn)                      \
+      ->Unit(benchmark::kNanosecond) \
+      ->MinTime(0.1)                 \
+      ->Repetitions(kRepetitions)    \
+      ->ReportAggregatesOnly(true)
+VIGIL_BENCH(BM_Ours_CapsuleHull40);
+VIGIL_BENCH(BM_Fcl_CapsuleHull40);
+VIGIL_BENCH(BM_Ours_SphereBox);
+VIGIL_BENCH(BM_Fcl_SphereBox);
+VIGIL_BENCH(BM_Ours_CapsuleCapsule);
+VIGIL_BENCH(BM_Fcl_CapsuleCapsule);
+
+// Console output as usual, plus the median time and allocations of each benchmark.
+class MedianCollector : public benchmark::ConsoleReporter {
+ public:
+  struct Median {
+    double real_ns = 0.0;
+    double cpu_ns = 0.0;
+    double allocs = 0.0;
+  };
+  std::map<std::string, Median> medians;
+
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        const auto it = r.counters.find("allocs_per_call");
+        medians[r.run_name.function_name] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(),
+                                             it != r.counters.end() ? it->second.value : -1.0};
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  MedianCollector reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  // Both clocks: real time suffers most when other jobs share the cores.
+  std::printf("\nMedian per call over %d repetitions, same pairs, same run (real / CPU time):\n",
+              kRepetitions);
+  for (const char* name : {"CapsuleHull40", "SphereBox", "CapsuleCapsule"}) {
+    const auto ours = reporter.medians.find(std::string("BM_Ours_") + name);
+    const auto ref = reporter.medians.find(std::string("BM_Fcl_") + name);
+    if (ours == reporter.medians.end() || ref == reporter.medians.end()) continue;
+    const MedianCollector::Median& o = ours->second;
+    const MedianCollector::Median& f = ref->second;
+    std::printf(
+        "  %-14s ours %6.0f / %6.0f ns, %.1f allocs/call | fcl::distance %6.0f / %6.0f ns, "
+        "%.1f allocs/call | ratio %.2fx / %.2fx%s\n",
+        name, o.real_ns, o.cpu_ns, o.allocs, f.real_ns, f.cpu_ns, f.allocs, f.real_ns / o.real_ns,
+        f.cpu_ns / o.cpu_ns,
+        std::string(name) == "CapsuleHull40" ? " (target >= 1.5x, 0 allocs)" : "");
+  }
+  return 0;
+}
