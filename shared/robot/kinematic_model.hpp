@@ -16,6 +16,7 @@ inline constexpr int kNameLength = 32;
 
 using Name = std::array<char, kNameLength>;  // NUL-terminated
 
+// URDF continuous joints are kRevolute with lower = -inf, upper = +inf.
 enum class JointType : std::uint8_t { kRevolute, kPrismatic, kFixed };
 
 struct Joint {
@@ -49,6 +50,8 @@ struct Primitive {
   geo::Vec3 half_extents = geo::Vec3::Zero();
 };
 
+// Links are indexed in topological order: the root is link 0 and every joint's parent link comes
+// before its child (so forward kinematics is one pass over the joints). Trees are supported.
 struct KinematicModel {
   Name name{};
   int link_count = 0;
@@ -63,10 +66,14 @@ struct KinematicModel {
 
 // Link poses in the world frame for joint vector q (size dof; values clamped to nothing: the
 // caller checks limits). O(links). No allocation.
+// Revolute: rotation by q about the axis; prismatic: translation by q along it; both after the
+// joint origin: child = parent * origin * motion(q). The root link gets base_to_world.
+// Returns false, and fills every pose with NaN (visibly unusable), when q.size() != dof, a value
+// of q is not finite, or the model is malformed (indices out of range, children before parents).
 struct LinkPoses {
   std::array<geo::Pose, kMaxLinks> link_to_world{};
 };
-void forward_kinematics(const KinematicModel& model, std::span<const double> q, LinkPoses& out);
+bool forward_kinematics(const KinematicModel& model, std::span<const double> q, LinkPoses& out);
 
 // World-frame collision geometry at a configuration.
 struct WorldPrimitive {
@@ -80,6 +87,8 @@ struct RobotGeometry {
   int count = 0;
   std::array<WorldPrimitive, kMaxPrimitives> primitives{};
 };
-void world_geometry(const KinematicModel& model, const LinkPoses& poses, RobotGeometry& out);
+// out.count = model.primitive_count; primitive i of the model becomes out.primitives[i]. Returns
+// false when a primitive names a link out of range (its world shape is then NaN). No allocation.
+bool world_geometry(const KinematicModel& model, const LinkPoses& poses, RobotGeometry& out);
 
 }  // namespace vigil::robot
