@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Independent sender written from PROTOCOL.md alone (struct.pack, no shared code), for
+test_interop.cpp: writes the datagrams of three messages from source 5 to the file named on the
+command line, each datagram prefixed by its length as u16 little-endian:
+  seq 40: raw depth image 8 x 5 (pixel i valid unless i % 3 == 0, range 0.25 * i), sent with
+          100-byte datagrams, fragments in reverse order;
+  seq 41: object pixels, depth, 10 x 8 image: object (detected) (1,2,0.5) (3,4,1.5); object
+          (unseen, merged) (7,7,0.0);
+  seq 43: minimum distance 0.875, robot point (1, 2, 3), object point (-1, 0.5, 0.25), flags 1,
+          object count 2, frame flags 1 (degraded), robot state sequence 9."""
+import os
+import struct
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from crc32c_reference import crc32c  # noqa: E402
+
+SOURCE, SESSION = 5, 0x1234
+
+
+def frame_info(frame, robot_seq=0xFFFFFFFF, flags=0, camera=0):
+    return struct.pack("<IIHBB", frame, robot_seq, flags, camera, 0)
+
+
+def message(ptype, seq, capture, send, payload, dest=0):
+    head = struct.pack("<4sBBHHHIIIQQ", b"VIGM", 1, ptype, SOURCE, dest, 0, SESSION, seq,
+                       len(payload), capture, send)
+    return head + struct.pack("<I", crc32c(head + payload)) + payload
+
+
+def datagrams(msg, max_datagram=1472):
+    length = len(msg)
+    stride = min(max_datagram - 32, 65535)
+    if length <= stride:
+        stride = length
+    count = -(-length // stride)
+    source, = struct.unpack_from("<H", msg, 6)
+    session, seq = struct.unpack_from("<II", msg, 12)
+    out = []
+    for i in range(count):
+        piece = msg[i * stride:(i + 1) * stride]
+        head = struct.pack("<4sBBHIIIHHHH", b"VIGD", 1, 0, source, session, seq, length, i, count,
+                           stride, 0)
+        out.append(head + struct.pack("<I", crc32c(head + piece)) + piece)
+    return out
+
+
+def bit_plane(bits):
+    plane = bytearray((len(bits) + 7) // 8)
+    for i, b in enumerate(bits):
+        if b:
+            plane[i // 8] |= 1 << (i % 8)
+    return bytes(plane)
+
+
+def main(path):
+    n = 8 * 5
+    valid = [i % 3 != 0 for i in range(n)]
+    ranges = b"".join(struct.pack("<f", 0.25 * i if valid[i] else 0.0) for i in range(n))
+    raw = frame_info(1) + struct.pack("<HHBBH", 8, 5, 1, 0, 0) + ranges + bit_plane(valid)
+
+    pixels = (frame_info(2) + struct.pack("<HHHBB", 10, 8, 2, 1, 0) +
+              struct.pack("<IBBH", 2, 0, 0, 0) + struct.pack("<HHf", 1, 2, 0.5) +
+              struct.pack("<HHf", 3, 4, 1.5) +
+              struct.pack("<IBBH", 1, 1, 1, 0) + struct.pack("<HHf", 7, 7, 0.0))
+
+    distance = (frame_info(3, 9, 1, 0) + struct.pack("<f", 0.875) +
+                struct.pack("<fff", 1, 2, 3) + struct.pack("<fff", -1, 0.5, 0.25) +
+                struct.pack("<HH", 1, 2))
+
+    stream = list(reversed(datagrams(message(0, 40, 1000, 2000, raw), 100)))
+    stream += datagrams(message(2, 41, 3000, 4000, pixels))
+    stream += datagrams(message(5, 43, 5000, 6000, distance))
+    with open(path, "wb") as f:
+        for d in stream:
+            f.write(struct.pack("<H", len(d)) + d)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
