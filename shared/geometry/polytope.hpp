@@ -40,8 +40,13 @@ class Polytope {
   }
 
   // Copies other; returns *this. Truncation cannot happen silently: if other does not fit, this
-  // becomes the bounding box of other (a conservative superset) when 8 vertices / 6 planes fit.
+  // becomes the bounding box of other (a conservative superset; every FixedPolytope has room
+  // for a box). Check fits(other) first where the difference matters.
   Polytope& assign(const Polytope& other);
+
+  bool fits(const Polytope& other) const {
+    return other.vertex_count_ <= vertex_capacity_ && other.plane_count_ <= plane_capacity_;
+  }
 
   Aabb bounds() const;
   // True when every plane has p on its inner side within tol (metres).

@@ -2,12 +2,6 @@
 // model). urdfdom reports its errors through console_bridge: they are captured here (never
 // printed) and become the reason of a config::Error that names file, line, element and reason.
 
-// GCC 12 at -O3 reports a false -Wrestrict (GCC PR 105651) inside libstdc++'s
-// operator+(const char*, std::string&&) once config::Error's message formatting is inlined here.
-// The diagnostic is attributed to <bits/char_traits.h>, so it can only be silenced before the
-// first standard header is read; it stays silenced for this file only.
-#pragma GCC diagnostic ignored "-Wrestrict"
-
 #include "shared/robot/urdf_loader.hpp"
 
 #include <urdf_parser/urdf_parser.h>

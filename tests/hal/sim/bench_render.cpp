@@ -4,11 +4,7 @@
 // only, no noise, no flying pixels: a lower bound on what brute force costs). Targets: depth
 // <= 1 ms, colour <= 10 ms per frame on one core, 0 allocations per frame.
 #define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definition
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <benchmark/benchmark.h>
 

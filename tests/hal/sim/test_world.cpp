@@ -2,11 +2,7 @@
 // ids), camera models, and ground-truth distances against hand-computed values for a one-link
 // robot whose single capsule is known exactly.
 #define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in sim_tests
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <gtest/gtest.h>
 #include <unistd.h>

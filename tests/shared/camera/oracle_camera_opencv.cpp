@@ -11,11 +11,7 @@
 #include <string>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/camera/camera_model.hpp"
-#pragma GCC diagnostic pop
 
 namespace vigil::cam {
 namespace {

@@ -1,11 +1,7 @@
 // Camera model: projection, back-projection, undistortion, view volume, presets, look_at.
 // Pure unit tests (no OpenCV; the OpenCV comparison is oracle_camera_opencv.cpp).
 #define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in camera_tests
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <gtest/gtest.h>
 
@@ -14,12 +10,8 @@
 #include <numbers>
 #include <random>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/camera/camera_model.hpp"
 #include "shared/camera/distortion.hpp"
-#pragma GCC diagnostic pop
 
 namespace vigil::cam {
 namespace {

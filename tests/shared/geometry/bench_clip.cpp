@@ -4,11 +4,7 @@
 // ours returns vertices and planes. Prints medians, the ratio and heap allocations per call
 // (operator new, and malloc, which is what qhull uses).
 #define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definition
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <benchmark/benchmark.h>
 #include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
@@ -23,11 +19,7 @@
 #include <string>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/geometry/clip.hpp"
-#pragma GCC diagnostic pop
 
 // malloc counting for qhull (C code, so operator new does not see it): this executable's malloc
 // family forwards to glibc's. Not under AddressSanitizer, which replaces malloc itself.

@@ -2,11 +2,7 @@
 // capsule vs 40-vertex polytope (the pipeline's robot-link vs object-hull query), plus quick
 // sphere-box and capsule-capsule cases. Prints medians, the ratio and heap allocations per call.
 #define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definition
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <benchmark/benchmark.h>
 #include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
@@ -21,11 +17,7 @@
 #include <string>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/geometry/distance.hpp"
-#pragma GCC diagnostic pop
 
 namespace {
 

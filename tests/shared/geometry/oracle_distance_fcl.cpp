@@ -13,11 +13,7 @@
 #include <random>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/geometry/distance.hpp"
-#pragma GCC diagnostic pop
 
 namespace vigil::geo {
 namespace {

@@ -7,11 +7,7 @@
 #include <random>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/geometry/clip.hpp"
-#pragma GCC diagnostic pop
 #include "tests/support/alloc_counter.hpp"  // the counter is defined in test_distance.cpp
 
 namespace vigil::geo {

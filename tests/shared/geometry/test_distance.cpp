@@ -2,11 +2,7 @@
 // with the test's own closed-form membership and extent formulas, not with the code under test),
 // degenerate and bad input, the iteration cap's lower bound, and zero heap allocations.
 #define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in geometry_tests
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <gtest/gtest.h>
 
@@ -17,11 +13,7 @@
 #include <random>
 #include <vector>
 
-// FixedPolytope hands its (not yet constructed) buffers' addresses to its base: GCC 12 warns.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include "shared/geometry/distance.hpp"
-#pragma GCC diagnostic pop
 
 namespace vigil::geo {
 namespace {

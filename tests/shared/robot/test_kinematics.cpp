@@ -1,10 +1,6 @@
 // Forward kinematics and world-frame collision geometry against hand-computed poses.
 #define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in robot_tests
-// GCC 12 cannot see that the counter's operator new/delete pair malloc with free.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
-#pragma GCC diagnostic pop
 
 #include <gtest/gtest.h>
 
