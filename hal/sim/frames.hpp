@@ -1,6 +1,7 @@
 #pragma once
 // Frames as the simulated sensors deliver them. Renderers write into caller-owned buffers (the
 // HAL's capture ring, allocated at start-up), so rendering a frame allocates nothing.
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -25,5 +26,10 @@ struct BayerFrameView {
   std::span<std::uint8_t> raw;
   std::span<std::uint16_t> truth;  // ground truth id per pixel; tests only
 };
+
+// Checks of a caller's frame against the camera a renderer was built for; `who` prefixes the
+// message ("DepthRenderer::render"). Throw std::invalid_argument on a mismatch.
+void check_frame_size(const char* who, int width, int height, int cam_width, int cam_height);
+void check_frame_span(const char* who, std::size_t got, std::size_t want, const char* name);
 
 }  // namespace vigil::sim

@@ -191,6 +191,20 @@ PreparedPrimitive prepare(const ScenePrimitive& s, const geo::Vec3& origin) {
   return p;
 }
 
+std::vector<PreparedPrimitive> prepare_statics(std::span<const ScenePrimitive> prims,
+                                               const geo::Vec3& origin) {
+  std::vector<PreparedPrimitive> out;
+  out.reserve(prims.size());
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    try {
+      out.push_back(prepare(prims[i], origin));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("static_primitives[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return out;
+}
+
 double hit_distance(const PreparedPrimitive& p, const geo::Vec3& dir) {
   if (p.origin_inside) return 0.0;
   switch (p.kind) {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "hal/sim/scene.hpp"
 #include "shared/camera/camera_model.hpp"
@@ -39,6 +40,11 @@ struct PreparedPrimitive {
 // Precomputes `p` for rays from `origin`. Throws std::invalid_argument when the geometry is not
 // finite, a size is negative, or a pose's rotation is not orthonormal.
 PreparedPrimitive prepare(const ScenePrimitive& p, const geo::Vec3& origin);
+
+// prepare() for each of a scene's static primitives (start-up only: allocates). Errors name the
+// primitive: "static_primitives[i]: ...".
+std::vector<PreparedPrimitive> prepare_statics(std::span<const ScenePrimitive> prims,
+                                               const geo::Vec3& origin);
 
 // Distance t >= 0 along the unit direction `dir` to the first surface point of the solid;
 // +infinity on a miss; 0 when the origin is inside the solid (the view is blocked).

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hal/sim/camera_rays.hpp"
 #include "hal/sim/rng.hpp"
 
 namespace vigil::sim {
@@ -69,28 +70,14 @@ ColourRenderer::ColourRenderer(const cam::CameraModel& cam, const Scene& scene_s
   check_lighting(lighting_);
   lighting_.toward_light.normalize();
 
-  std::vector<PreparedPrimitive> statics;  // start-up only
-  statics.reserve(scene_statics.static_primitives.size());
-  for (std::size_t i = 0; i < scene_statics.static_primitives.size(); ++i) {
-    try {
-      statics.push_back(prepare(scene_statics.static_primitives[i], origin_));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("static_primitives[" + std::to_string(i) + "]: " + e.what());
-    }
-  }
+  const std::vector<PreparedPrimitive> statics =  // start-up only
+      prepare_statics(scene_statics.static_primitives, origin_);
 
-  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
-  rays_.resize(n);
-  background_.resize(n);
+  rays_ = unit_pixel_rays(cam, "ColourRenderer");
+  background_.resize(rays_.size());
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
-      const geo::Vec3 d = cam.ray_world(geo::Vec2(x, y));
-      const double len = d.norm();
-      if (!std::isfinite(len) || len == 0.0)
-        throw std::invalid_argument("ColourRenderer: camera model gives no ray for pixel (" +
-                                    std::to_string(x) + ", " + std::to_string(y) + ")");
-      rays_[i] = d / len;
       double best = kInf;
       const PreparedPrimitive* hit = nullptr;
       for (const PreparedPrimitive& p : statics) {
@@ -145,19 +132,10 @@ double ColourRenderer::illumination_gain(std::uint64_t frame_seed, double time_s
 
 void ColourRenderer::render(const Scene& scene, std::uint64_t frame_seed, double time_s,
                             BayerFrameView out) const {
-  if (out.width != width_ || out.height != height_)
-    throw std::invalid_argument("ColourRenderer::render: frame is " + std::to_string(out.width) +
-                                "x" + std::to_string(out.height) + ", camera is " +
-                                std::to_string(width_) + "x" + std::to_string(height_));
-  const std::size_t n = rays_.size();
-  auto check_span = [n](std::size_t got, const char* name) {
-    if (got != n)
-      throw std::invalid_argument(std::string("ColourRenderer::render: out.") + name + " has " +
-                                  std::to_string(got) +
-                                  " elements, expected width*height = " + std::to_string(n));
-  };
-  check_span(out.raw.size(), "raw");
-  check_span(out.truth.size(), "truth");
+  constexpr const char* kWho = "ColourRenderer::render";
+  check_frame_size(kWho, out.width, out.height, width_, height_);
+  check_frame_span(kWho, out.raw.size(), rays_.size(), "raw");
+  check_frame_span(kWho, out.truth.size(), rays_.size(), "truth");
 
   FramePrimitives dyn;
   dyn.build(scene.dynamic_primitives, origin_, bounds_, 0);

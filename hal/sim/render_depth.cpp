@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "hal/sim/camera_rays.hpp"
+
 namespace vigil::sim {
 namespace {
 
@@ -39,13 +41,6 @@ void check_noise(const PmdNoise& n) {
           "flying_pixel_probability must be in [0, 1]");
 }
 
-void check_span(std::size_t got, std::size_t want, const char* name) {
-  if (got != want)
-    throw std::invalid_argument(std::string("DepthRenderer::render: out.") + name + " has " +
-                                std::to_string(got) +
-                                " elements, expected width*height = " + std::to_string(want));
-}
-
 }  // namespace
 
 DepthRenderer::DepthRenderer(const cam::CameraModel& cam, const Scene& scene_statics,
@@ -62,16 +57,9 @@ DepthRenderer::DepthRenderer(const cam::CameraModel& cam, const Scene& scene_sta
   if (scene_statics.static_primitives.size() > kMaxStatics)
     throw std::invalid_argument("DepthRenderer: more than " + std::to_string(kMaxStatics) +
                                 " static primitives");
-  statics_.reserve(scene_statics.static_primitives.size());
-  for (std::size_t i = 0; i < scene_statics.static_primitives.size(); ++i) {
-    try {
-      statics_.push_back(prepare(scene_statics.static_primitives[i], origin_));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("static_primitives[" + std::to_string(i) + "]: " + e.what());
-    }
-  }
+  statics_ = prepare_statics(scene_statics.static_primitives, origin_);
 
-  rays_.resize(n);
+  rays_ = unit_pixel_rays(cam, "DepthRenderer");
   background_.resize(n);
   const FramePrimitives none{};
   std::vector<std::uint16_t> all_statics(statics_.size());  // start-up only
@@ -80,12 +68,6 @@ DepthRenderer::DepthRenderer(const cam::CameraModel& cam, const Scene& scene_sta
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
-      const geo::Vec3 d = cam.ray_world(geo::Vec2(x, y));
-      const double len = d.norm();
-      if (!std::isfinite(len) || len == 0.0)
-        throw std::invalid_argument("DepthRenderer: camera model gives no ray for pixel (" +
-                                    std::to_string(x) + ", " + std::to_string(y) + ")");
-      rays_[i] = d / len;
       double t = 0.0;
       const std::uint16_t hit = closest(rays_[i], none, all_statics, t);
       const Return r = returned(hit, none, rays_[i], t);
@@ -225,15 +207,13 @@ void DepthRenderer::mix_footprint(int x, int y, const FramePrimitives& dyn,
 }
 
 void DepthRenderer::render(const Scene& scene, std::uint64_t frame_seed, DepthFrameView out) const {
-  if (out.width != width_ || out.height != height_)
-    throw std::invalid_argument("DepthRenderer::render: frame is " + std::to_string(out.width) +
-                                "x" + std::to_string(out.height) + ", camera is " +
-                                std::to_string(width_) + "x" + std::to_string(height_));
+  constexpr const char* kWho = "DepthRenderer::render";
+  check_frame_size(kWho, out.width, out.height, width_, height_);
   const std::size_t n = rays_.size();
-  check_span(out.range_m.size(), n, "range_m");
-  check_span(out.amplitude.size(), n, "amplitude");
-  check_span(out.valid.size(), n, "valid");
-  check_span(out.truth.size(), n, "truth");
+  check_frame_span(kWho, out.range_m.size(), n, "range_m");
+  check_frame_span(kWho, out.amplitude.size(), n, "amplitude");
+  check_frame_span(kWho, out.valid.size(), n, "valid");
+  check_frame_span(kWho, out.truth.size(), n, "truth");
 
   FramePrimitives dyn;
   dyn.build(scene.dynamic_primitives, origin_, bounds_, 0);

@@ -2,7 +2,6 @@
 // written here from the numpy format spec, and yaml-cpp for the sidecars. Frames are synthetic
 // (edge values: invalid, clamped, NaN) and rendered from the demo scenario.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -23,29 +22,12 @@
 #include "hal/sim/rng.hpp"
 #include "hal/sim/scenario.hpp"
 #include "hal/sim/world.hpp"
+#include "tests/hal/sim/sim_test_util.hpp"
 
 namespace vigil::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("vigil_oracle_record_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 std::vector<unsigned char> read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -227,7 +209,7 @@ cam::CameraModel pmd_at(const geo::Vec3& p) {
 }
 
 TEST(RecordOracle, SyntheticFramesReadBackExactly) {
-  TempDir tmp;
+  test_util::TempDir tmp("vigil_oracle_record_");
   const fs::path out = tmp.path() / "rec";
   std::vector<RecordedCamera> cams = {
       {"pmd_a", pmd_at({2, 1, 2}), 4},
@@ -313,7 +295,7 @@ TEST(RecordOracle, RenderedDemoFramesReadBackExactly) {
   for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
     cams.push_back({sc.cameras[i].id, world.cameras()[i], sc.cameras[i].level});
   }
-  TempDir tmp;
+  test_util::TempDir tmp("vigil_oracle_record_");
   Recorder rec(tmp.path(), cams);  // copies cams; without truth images
 
   constexpr int kFrames = 2;
@@ -368,7 +350,7 @@ TEST(RecordOracle, RenderedDemoFramesReadBackExactly) {
 }
 
 TEST(RecordOracle, ErrorsNameThePath) {
-  TempDir tmp;
+  test_util::TempDir tmp("vigil_oracle_record_");
   const fs::path file = tmp.path() / "plain_file";
   std::ofstream(file) << "x";
   try {

@@ -1,7 +1,6 @@
 // Scenario loading: the shipped demo loads, and every kind of bad input gives a config::Error with
 // the exact "file:line: key: reason" shape (the line is found in the test text independently).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "hal/sim/scenario.hpp"
 #include "shared/config/error.hpp"
 #include "shared/config/yaml_reader.hpp"
+#include "tests/hal/sim/sim_test_util.hpp"
 
 namespace vigil::sim {
 namespace {
@@ -83,27 +83,6 @@ objects:
   - {id: drum, shape: cylinder, radius: 0.3, height: 0.9, path: [{t: 0, xyz: [0, -1, 0]}]}
 )";
 
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("vigil_test_scenario_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
-  }
-
- private:
-  fs::path path_;
-};
-
 class ScenarioTest : public ::testing::Test {
  protected:
   void SetUp() override { dir_.write("two_link.urdf", kTwoLinkUrdf); }
@@ -141,7 +120,7 @@ class ScenarioTest : public ::testing::Test {
     return "";
   }
 
-  TempDir dir_;
+  test_util::TempDir dir_{"vigil_test_scenario_"};
 };
 
 TEST(DemoScenario, Loads) {

@@ -5,11 +5,9 @@
 #include "tests/support/alloc_counter.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -17,6 +15,7 @@
 
 #include "hal/sim/scenario.hpp"
 #include "hal/sim/world.hpp"
+#include "tests/hal/sim/sim_test_util.hpp"
 
 namespace vigil::sim {
 namespace {
@@ -67,27 +66,6 @@ objects:
   - {id: ball2, shape: sphere, radius: 0.2, albedo: [0, 1, 0], path: [{t: 1, xyz: [0.5, 2, 0]}]}
 )";
 
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("vigil_test_world_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  void write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
-  }
-
- private:
-  fs::path path_;
-};
-
 // Hand-computed distance from point p to the segment a-b.
 double point_segment(const geo::Vec3& p, const geo::Vec3& a, const geo::Vec3& b) {
   const geo::Vec3 ab = b - a;
@@ -104,7 +82,7 @@ class WorldTest : public ::testing::Test {
   // The capsule segment end b at joint angle q (a is the origin).
   static geo::Vec3 tip(double q) { return {std::cos(q), std::sin(q), 0.0}; }
 
-  TempDir dir_;
+  test_util::TempDir dir_{"vigil_test_world_"};
 };
 
 TEST_F(WorldTest, TrajectoryIsLinearAndHeldOutsideItsTimeSpan) {

@@ -5,7 +5,6 @@
 #include "tests/support/alloc_counter.hpp"
 
 #include <benchmark/benchmark.h>
-#include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
 
 #include <fcl/fcl.h>
 #include <array>
@@ -18,6 +17,8 @@
 #include <vector>
 
 #include "shared/geometry/distance.hpp"
+#include "tests/shared/geometry/geometry_test_util.hpp"
+#include "tests/shared/geometry/qhull_test_util.hpp"
 
 namespace {
 
@@ -35,15 +36,9 @@ struct Twin {
   fcl::Transform3d pose = fcl::Transform3d::Identity();
 };
 
-class Factory {
+class Factory : public testutil::RandomGeometry {
  public:
-  explicit Factory(unsigned seed) : gen_(seed) {}
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(gen_); }
-  Vec3 point(double r) { return {uniform(-r, r), uniform(-r, r), uniform(-r, r)}; }
-  Mat3 rotation() {
-    std::normal_distribution<> g;
-    return Eigen::Quaterniond(g(gen_), g(gen_), g(gen_), g(gen_)).normalized().matrix();
-  }
+  using RandomGeometry::RandomGeometry;
 
   void capsule(Twin<Capsule>& t, const Vec3& centre) {
     const Vec3 axis = rotation().col(0);
@@ -71,51 +66,27 @@ class Factory {
     const Vec3 radii(uniform(0.15, 0.5), uniform(0.15, 0.5), uniform(0.15, 0.5));
     const Vec3 centre = point(0.2);
     std::normal_distribution<> g;
-    std::vector<double> coords;
+    std::mt19937& gen = engine();
     auto vertices = std::make_shared<std::vector<Vec3>>();
-    for (int i = 0; i < kHullVertices; ++i) {
-      const Vec3 p =
-          centre + frame * Vec3(g(gen_), g(gen_), g(gen_)).normalized().cwiseProduct(radii);
-      vertices->push_back(p);
-      coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-    }
-    qhT qh;
-    qh_zero(&qh, stderr);
-    char options[] = "qhull Qt";
-    if (qh_new_qhull(&qh, 3, kHullVertices, coords.data(), False, options, nullptr, stderr) != 0 ||
-        qh.num_vertices != kHullVertices) {
+    for (int i = 0; i < kHullVertices; ++i)
+      vertices->push_back(centre +
+                          frame * Vec3(g(gen), g(gen), g(gen)).normalized().cwiseProduct(radii));
+    const testutil::TriangulatedHull h = testutil::qhull_triangulated(*vertices);
+    if (!h.ok || h.vertex_ids.size() != static_cast<std::size_t>(kHullVertices))
       throw std::runtime_error("qhull failed on the benchmark hull");
-    }
     auto faces = std::make_shared<std::vector<int>>();
-    int face_count = 0;
-    for (facetT* f = qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
-      std::array<int, 3> tri{};
-      for (int k = 0; k < 3; ++k) {
-        tri[static_cast<std::size_t>(k)] =
-            qh_pointid(&qh, static_cast<vertexT*>(SETelem_(f->vertices, k))->point);
-      }
-      const Vec3 normal(f->normal[0], f->normal[1], f->normal[2]);
-      const auto& v = *vertices;
-      if ((v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).dot(normal) < 0.0) {
-        std::swap(tri[1], tri[2]);
-      }
+    const int face_count = static_cast<int>(h.triangles.size());
+    for (std::size_t f = 0; f < h.triangles.size(); ++f) {
+      const std::array<int, 3>& tri = h.triangles[f];  // counter-clockwise from outside, for FCL
       faces->insert(faces->end(), {3, tri[0], tri[1], tri[2]});
-      t.ours.push_plane({normal, -f->offset});
-      ++face_count;
+      t.ours.push_plane(h.planes[f]);
     }
-    qh_freeqhull(&qh, !qh_ALL);
-    int curlong = 0;
-    int totlong = 0;
-    qh_memfreeshort(&qh, &curlong, &totlong);
     for (const Vec3& p : *vertices)
       t.ours.push_vertex(p);
     t.fcl = std::make_shared<fcl::Convexd>(vertices, face_count, faces);
   }
   // A point 0.4 .. 1.5 m from the origin, so that most pairs are separated (the common case).
   Vec3 around() { return rotation().col(0) * uniform(0.4, 1.5); }
-
- private:
-  std::mt19937 gen_;
 };
 
 template <typename A, typename B>

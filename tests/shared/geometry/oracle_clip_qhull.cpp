@@ -5,7 +5,6 @@
 // qhull hulls of random points (vertices and facet planes), independent of our hull3d.
 #include <gtest/gtest.h>
 
-#include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,24 +14,14 @@
 #include <vector>
 
 #include "shared/geometry/clip.hpp"
+#include "tests/shared/geometry/qhull_test_util.hpp"
 
 namespace vigil::geo {
 namespace {
 
 using Poly = FixedPolytope<512, 256>;
 
-struct QhullRun {
-  qhT qh;
-  QhullRun() { qh_zero(&qh, stderr); }
-  ~QhullRun() {
-    qh_freeqhull(&qh, !qh_ALL);
-    int curlong = 0;
-    int totlong = 0;
-    qh_memfreeshort(&qh, &curlong, &totlong);
-  }
-  QhullRun(const QhullRun&) = delete;
-  QhullRun& operator=(const QhullRun&) = delete;
-};
+using testutil::QhullRun;
 
 // What qhull says about a point set's hull.
 struct QHull {
@@ -44,29 +33,10 @@ struct QHull {
 };
 
 QHull qhull_hull(const std::vector<Vec3>& points) {
-  QHull h;
-  std::vector<coordT> coords;
-  for (const Vec3& p : points)
-    coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-  QhullRun run;
-  char options[] = "qhull FA";
-  if (qh_new_qhull(&run.qh, 3, static_cast<int>(points.size()), coords.data(), False, options,
-                   nullptr, stderr) != 0) {
-    return h;
-  }
-  qh_getarea(&run.qh, run.qh.facet_list);
-  h.volume = run.qh.totvol;
-  qhT* qh = &run.qh;  // the FORALL macros name it qh
-  vertexT* vertex = nullptr;
-  facetT* facet = nullptr;
-  FORALLvertices h.vertices.emplace_back(vertex->point[0], vertex->point[1], vertex->point[2]);
-  FORALLfacets {
-    // qhull's facet: normal . x + offset <= 0 inside.
-    h.planes.push_back(
-        {Vec3(facet->normal[0], facet->normal[1], facet->normal[2]), -facet->offset});
-    h.facet_area.push_back(facet->f.area);
-  }
-  h.ok = true;
+  const testutil::QhullHull q = testutil::qhull_hull(testutil::qhull_coords(points), 3, "qhull FA");
+  QHull h{q.ok, {}, q.planes, q.facet_area, q.volume};
+  for (const int id : q.vertex_ids)
+    h.vertices.push_back(points[static_cast<std::size_t>(id)]);
   return h;
 }
 

@@ -4,16 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <fcl/fcl.h>
-#include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <variant>
 #include <vector>
 
 #include "shared/geometry/distance.hpp"
+#include "tests/shared/geometry/geometry_test_util.hpp"
+#include "tests/shared/geometry/qhull_test_util.hpp"
 
 namespace vigil::geo {
 namespace {
@@ -33,76 +35,17 @@ struct OracleShape {
   std::shared_ptr<fcl::CollisionGeometryd> fcl_geometry;
   fcl::Transform3d fcl_pose = fcl::Transform3d::Identity();
 
-  ShapeRef ref() const {
-    switch (kind) {
-      case 0:
-        return &sphere;
-      case 1:
-        return &capsule;
-      case 2:
-        return &box;
-      case 3:
-        return &cylinder;
-      default:
-        return hull.get();
-    }
-  }
+  ShapeRef ref() const { return testutil::shape_ref(kind, sphere, capsule, box, cylinder, *hull); }
 };
-
-double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 t = b - a;
-  const double tt = t.squaredNorm();
-  const double u = tt > 0.0 ? std::clamp((p - a).dot(t) / tt, 0.0, 1.0) : 0.0;
-  return (p - (a + u * t)).norm();
-}
 
 // Membership with closed forms (and qhull's planes for hulls), independent of the code under test.
 bool contains(const OracleShape& s, const Vec3& p, double tol) {
-  switch (s.kind) {
-    case 0:
-      return (p - s.sphere.center).norm() <= s.sphere.radius + tol;
-    case 1:
-      return segment_distance(p, s.capsule.a, s.capsule.b) <= s.capsule.radius + tol;
-    case 2:
-      return ((s.box.pose.inverse() * p).cwiseAbs().array() <= s.box.half_extents.array() + tol)
-          .all();
-    case 3: {
-      const Vec3 l = s.cylinder.pose.inverse() * p;
-      return std::hypot(l.x(), l.y()) <= s.cylinder.radius + tol &&
-             std::abs(l.z()) <= s.cylinder.half_height + tol;
-    }
-    default:
-      return s.hull->contains(p, tol);
-  }
+  return std::visit([&](auto* shape) { return testutil::contains(*shape, p, tol); }, s.ref());
 }
 
-// One qhull run (reentrant C API), freed on scope exit.
-struct QhullRun {
-  qhT qh;
-  QhullRun() { qh_zero(&qh, stderr); }
-  ~QhullRun() {
-    qh_freeqhull(&qh, !qh_ALL);
-    int curlong = 0;
-    int totlong = 0;
-    qh_memfreeshort(&qh, &curlong, &totlong);
-  }
-  QhullRun(const QhullRun&) = delete;
-  QhullRun& operator=(const QhullRun&) = delete;
-};
-
-class ShapeFactory {
+class ShapeFactory : public testutil::RandomGeometry {
  public:
-  explicit ShapeFactory(unsigned seed) : gen_(seed) {}
-
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(gen_); }
-  Vec3 point(double r) { return {uniform(-r, r), uniform(-r, r), uniform(-r, r)}; }
-  Pose pose(double r) {
-    std::normal_distribution<> g;
-    Pose p = Pose::Identity();
-    p.linear() = Eigen::Quaterniond(g(gen_), g(gen_), g(gen_), g(gen_)).normalized().matrix();
-    p.translation() = point(r);
-    return p;
-  }
+  using RandomGeometry::RandomGeometry;
 
   OracleShape make(int kind) {
     OracleShape s;
@@ -148,51 +91,33 @@ class ShapeFactory {
  private:
   // Hull of 4..60 random points in a random ellipsoid-ish cloud, by qhull.
   void make_hull(OracleShape& s) {
-    const int n = std::uniform_int_distribution<>(4, 60)(gen_);
+    const int n = std::uniform_int_distribution<>(4, 60)(engine());
     const Pose frame = pose(kSpread);
     const Vec3 scale(uniform(0.05, 0.6), uniform(0.05, 0.6), uniform(0.05, 0.6));
-    std::vector<double> coords;
     std::vector<Vec3> points;
-    for (int i = 0; i < n; ++i) {
-      const Vec3 p = frame * Vec3(point(1.0).cwiseProduct(scale));
-      points.push_back(p);
-      coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-    }
-    QhullRun qh;
-    char options[] = "qhull Qt";  // triangulated facets
-    ASSERT_EQ(qh_new_qhull(&qh.qh, 3, n, coords.data(), False, options, nullptr, stderr), 0);
+    for (int i = 0; i < n; ++i)
+      points.push_back(frame * Vec3(point(1.0).cwiseProduct(scale)));
+    const testutil::TriangulatedHull h = testutil::qhull_triangulated(points);
+    ASSERT_TRUE(h.ok) << "qhull failed or gave a facet that is not a triangle";
     std::vector<int> index_of(static_cast<std::size_t>(n), -1);
     auto vertices = std::make_shared<std::vector<Vec3>>();
-    for (vertexT* v = qh.qh.vertex_list; v != nullptr && v->next != nullptr; v = v->next) {
-      const auto id = static_cast<std::size_t>(qh_pointid(&qh.qh, v->point));
-      index_of[id] = static_cast<int>(vertices->size());
-      vertices->push_back(points[id]);
-      ASSERT_TRUE(s.hull->push_vertex(points[id]));
+    for (const int id : h.vertex_ids) {
+      const Vec3& p = points[static_cast<std::size_t>(id)];
+      index_of[static_cast<std::size_t>(id)] = static_cast<int>(vertices->size());
+      vertices->push_back(p);
+      ASSERT_TRUE(s.hull->push_vertex(p));
     }
     auto faces = std::make_shared<std::vector<int>>();
-    int face_count = 0;
-    for (facetT* f = qh.qh.facet_list; f != nullptr && f->next != nullptr; f = f->next) {
-      const Vec3 normal(f->normal[0], f->normal[1], f->normal[2]);
-      ASSERT_TRUE(s.hull->push_plane({normal, -f->offset}));  // qhull: n.x + offset <= 0 inside
-      ASSERT_EQ(qh_setsize(&qh.qh, f->vertices), 3);
-      std::array<int, 3> tri{};
-      for (int k = 0; k < 3; ++k) {
-        auto* v = static_cast<vertexT*>(SETelem_(f->vertices, k));
-        tri[static_cast<std::size_t>(k)] =
-            index_of[static_cast<std::size_t>(qh_pointid(&qh.qh, v->point))];
-      }
-      const auto& vs = *vertices;
-      // FCL wants counter-clockwise faces seen from outside.
-      if ((vs[tri[1]] - vs[tri[0]]).cross(vs[tri[2]] - vs[tri[0]]).dot(normal) < 0.0) {
-        std::swap(tri[1], tri[2]);
-      }
-      faces->insert(faces->end(), {3, tri[0], tri[1], tri[2]});
-      ++face_count;
+    const int face_count = static_cast<int>(h.triangles.size());
+    for (std::size_t f = 0; f < h.triangles.size(); ++f) {
+      ASSERT_TRUE(s.hull->push_plane(h.planes[f]));
+      const std::array<int, 3>& t = h.triangles[f];  // counter-clockwise from outside, for FCL
+      faces->insert(faces->end(), {3, index_of[static_cast<std::size_t>(t[0])],
+                                   index_of[static_cast<std::size_t>(t[1])],
+                                   index_of[static_cast<std::size_t>(t[2])]});
     }
     s.fcl_geometry = std::make_shared<fcl::Convexd>(vertices, face_count, faces);
   }
-
-  std::mt19937 gen_;
 };
 
 // FCL's answer: distance (<= 0 when FCL finds the shapes in collision) and collision flag.

@@ -11,11 +11,11 @@
 #include <random>
 #include <vector>
 
-#include <libqhull_r/qhull_ra.h>
 #include <opencv2/imgproc.hpp>
 
 #include "shared/geometry/hull2d.hpp"
 #include "shared/geometry/hull3d.hpp"
+#include "tests/shared/geometry/qhull_test_util.hpp"
 
 namespace vigil::geo {
 namespace {
@@ -32,41 +32,14 @@ struct QhullResult {
 
 // qhull with default options (premerged coplanar facets), dim 2 or 3.
 QhullResult run_qhull(const std::vector<double>& coords, int dim) {
-  QhullResult r;
-  std::vector<coordT> pts(coords.begin(), coords.end());
-  qhT qh_qh;
-  qhT* qh = &qh_qh;
-  qh_zero(qh, stderr);
-  char flags[] = "qhull";
-  const int n = static_cast<int>(pts.size()) / dim;
-  if (qh_new_qhull(qh, dim, n, pts.data(), False, flags, nullptr, stderr) == 0) {
-    r.ok = true;
-    vertexT* vertex;
-    facetT* facet;
-    FORALLvertices r.vertices.push_back(qh_pointid(qh, vertex->point));
-    std::sort(r.vertices.begin(), r.vertices.end());
-    FORALLfacets {
-      Plane p;
-      p.normal = Vec3::Zero();
-      for (int k = 0; k < dim; ++k)
-        p.normal[k] = facet->normal[k];
-      p.offset = -facet->offset;  // qhull: n . x + offset = 0
-      r.planes.push_back(p);
-    }
-    qh_getarea(qh, qh->facet_list);
-    r.volume = qh->totvol;
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
+  const testutil::QhullHull h = testutil::qhull_hull(coords, dim, "qhull");
+  QhullResult r{h.ok, h.vertex_ids, h.planes, h.volume};
+  std::sort(r.vertices.begin(), r.vertices.end());
   return r;
 }
 
 QhullResult qhull3(const Cloud& pts) {
-  std::vector<double> c;
-  for (const Vec3& p : pts)
-    c.insert(c.end(), {p.x(), p.y(), p.z()});
-  return run_qhull(c, 3);
+  return run_qhull(testutil::qhull_coords(pts), 3);
 }
 
 // Input index of each output vertex (vertices are exact copies of input points).

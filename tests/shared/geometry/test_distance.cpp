@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shared/geometry/distance.hpp"
+#include "tests/shared/geometry/geometry_test_util.hpp"
 
 namespace vigil::geo {
 namespace {
@@ -26,30 +27,7 @@ using Cube = FixedPolytope<64, 64>;
 
 // ---- Independent closed-form geometry of each shape (membership and extent along a direction).
 
-double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 t = b - a;
-  const double tt = t.squaredNorm();
-  const double u = tt > 0.0 ? std::clamp((p - a).dot(t) / tt, 0.0, 1.0) : 0.0;
-  return (p - (a + u * t)).norm();
-}
-
-bool contains(const Sphere& s, const Vec3& p, double tol) {
-  return (p - s.center).norm() <= s.radius + tol;
-}
-bool contains(const Capsule& c, const Vec3& p, double tol) {
-  return segment_distance(p, c.a, c.b) <= c.radius + tol;
-}
-bool contains(const Box& b, const Vec3& p, double tol) {
-  const Vec3 l = b.pose.inverse() * p;
-  return (l.cwiseAbs().array() <= b.half_extents.array() + tol).all();
-}
-bool contains(const Cylinder& c, const Vec3& p, double tol) {
-  const Vec3 l = c.pose.inverse() * p;
-  return std::hypot(l.x(), l.y()) <= c.radius + tol && std::abs(l.z()) <= c.half_height + tol;
-}
-bool contains(const Polytope& p, const Vec3& x, double tol) {
-  return p.contains(x, tol);
-}
+using testutil::contains;
 
 // max over the shape of n.x, n a unit vector.
 double extent(const Sphere& s, const Vec3& n) {
@@ -83,20 +61,7 @@ struct AnyShape {
   Cylinder cylinder;
   Cube poly;
 
-  ShapeRef ref() const {
-    switch (kind) {
-      case 0:
-        return &sphere;
-      case 1:
-        return &capsule;
-      case 2:
-        return &box;
-      case 3:
-        return &cylinder;
-      default:
-        return &poly;
-    }
-  }
+  ShapeRef ref() const { return testutil::shape_ref(kind, sphere, capsule, box, cylinder, poly); }
   bool contains(const Vec3& p, double tol) const {
     return std::visit([&](auto* s) { return geo::contains(*s, p, tol); }, ref());
   }
@@ -158,22 +123,9 @@ bool make_tetrahedron(const std::array<Vec3, 4>& v, Polytope& p) {
   return true;
 }
 
-class Random {
+class Random : public testutil::RandomGeometry {
  public:
-  explicit Random(unsigned seed) : gen_(seed) {}
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(gen_); }
-  Vec3 point(double r) { return {uniform(-r, r), uniform(-r, r), uniform(-r, r)}; }
-  Mat3 rotation() {
-    std::normal_distribution<> g;
-    Eigen::Quaterniond q(g(gen_), g(gen_), g(gen_), g(gen_));
-    return q.normalized().toRotationMatrix();
-  }
-  Pose pose(double r) {
-    Pose p = Pose::Identity();
-    p.linear() = rotation();
-    p.translation() = point(r);
-    return p;
-  }
+  using RandomGeometry::RandomGeometry;
   // Sometimes exactly zero, to exercise degenerate cores.
   double size(double lo, double hi) { return uniform(0, 1) < 0.1 ? 0.0 : uniform(lo, hi); }
 
@@ -211,9 +163,6 @@ class Random {
     }
     return s;
   }
-
- private:
-  std::mt19937 gen_;
 };
 
 // The witness points prove the distance: both on their shapes, |pa - pb| == distance, and the
