@@ -7,8 +7,10 @@ Polytope& Polytope::assign(const Polytope& other) {
   if (other.vertex_count_ <= vertex_capacity_ && other.plane_count_ <= plane_capacity_) {
     vertex_count_ = other.vertex_count_;
     plane_count_ = other.plane_count_;
-    for (std::size_t i = 0; i < vertex_count_; ++i) vertices_[i] = other.vertices_[i];
-    for (std::size_t i = 0; i < plane_count_; ++i) planes_[i] = other.planes_[i];
+    for (std::size_t i = 0; i < vertex_count_; ++i)
+      vertices_[i] = other.vertices_[i];
+    for (std::size_t i = 0; i < plane_count_; ++i)
+      planes_[i] = other.planes_[i];
     return *this;
   }
   // Does not fit: grow to the bounding box rather than drop vertices (conservative).
@@ -18,7 +20,8 @@ Polytope& Polytope::assign(const Polytope& other) {
 
 Aabb Polytope::bounds() const {
   Aabb b;
-  for (std::size_t i = 0; i < vertex_count_; ++i) b.extend(vertices_[i]);
+  for (std::size_t i = 0; i < vertex_count_; ++i)
+    b.extend(vertices_[i]);
   return b;
 }
 

@@ -80,7 +80,8 @@ TEST(Crc32c, MatchesPythonReference) {
   const std::string script =
       std::string(VIGIL_SOURCE_DIR) + "/tests/shared/wire/crc32c_reference.py";
   // python3 is part of the project's set-up (toolchain/setup-debian.sh): its absence is a failure.
-  ASSERT_EQ(std::system("python3 -c 'pass' >/dev/null 2>&1"), 0) << "python3 is needed for this oracle";
+  ASSERT_EQ(std::system("python3 -c 'pass' >/dev/null 2>&1"), 0)
+      << "python3 is needed for this oracle";
   char tmpl[] = "/tmp/vigil_crc32c_XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);
   const std::filesystem::path dir(tmpl);

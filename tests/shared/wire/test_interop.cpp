@@ -19,7 +19,8 @@ namespace {
 
 TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
   // python3 is part of the project's set-up (toolchain/setup-debian.sh): its absence is a failure.
-  ASSERT_EQ(std::system("python3 -c 'pass' >/dev/null 2>&1"), 0) << "python3 is needed for this oracle";
+  ASSERT_EQ(std::system("python3 -c 'pass' >/dev/null 2>&1"), 0)
+      << "python3 is needed for this oracle";
   char tmpl[] = "/tmp/vigil_wire_interop_XXXXXX";
   const int fd = mkstemp(tmpl);
   ASSERT_GE(fd, 0);
