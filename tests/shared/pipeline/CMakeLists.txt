@@ -1,0 +1,1 @@
+vigil_module_tests(pipeline DEPS vigil_pipeline vigil_sim ORACLE_DEPS ${OpenCV_LIBS})
