@@ -7,27 +7,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "shared/pipeline/robust_median.hpp"
+
 namespace vigil::pipeline {
 namespace {
 
 static_assert(kForeground == 1 && kBackground == 0, "the quad loop writes the flag as the class");
 
-constexpr float kMadToSigma = 1.4826f;  // sigma of a Gaussian = 1.4826 x its MAD
-constexpr int kBins = 1024;             // gain histogram: ratio in [0, 2) at 1/512
+constexpr int kBins = 1024;  // gain histogram: ratio in [0, 2) at 1/512
 constexpr double kBinsPerUnit = 512.0;
 
 std::size_t pixel_count(int width, int height) {
   return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-}
-
-// Median of v[0..n) (reorders v); the mean of the two middle values for even n.
-float median(float* v, std::size_t n) {
-  const std::size_t mid = n / 2;
-  std::nth_element(v, v + mid, v + n);
-  const float upper = v[mid];
-  if (n % 2 == 1) return upper;
-  const float lower = *std::max_element(v, v + mid);
-  return 0.5f * (lower + upper);
 }
 
 // a[i] |= b[i]; the two rows never overlap.

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "shared/pipeline/robust_median.hpp"
+
 #include "shared/pipeline/range_median.hpp"
 
 namespace vigil::pipeline {
@@ -14,17 +16,6 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kMadToSigma = 1.4826f;  // sigma of a Gaussian = 1.4826 x its MAD
-
-// Median of v[0..n) (reorders v); the mean of the two middle values for even n.
-float median(float* v, std::size_t n) {
-  const std::size_t mid = n / 2;
-  std::nth_element(v, v + mid, v + n);
-  const float upper = v[mid];
-  if (n % 2 == 1) return upper;
-  const float lower = *std::max_element(v, v + mid);
-  return 0.5f * (lower + upper);
-}
 
 // Median and robust sigma (floored) of v[0..k), k >= 1; reorders v.
 void robust_stats(float* v, std::size_t k, float min_sigma, float& med, float& sigma) {
