@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/shared/pipeline/pipeline_test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -20,18 +22,7 @@ constexpr int kW = 64;
 constexpr int kH = 48;
 constexpr std::size_t kN = static_cast<std::size_t>(kW) * kH;
 
-class Gauss {
- public:
-  explicit Gauss(std::uint32_t seed) : rng_(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(rng_() >> 8) + 0.5) / 16777216.0;
-    const double u2 = (static_cast<double>(rng_() >> 8) + 0.5) / 16777216.0;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-
- private:
-  std::mt19937 rng_;
-};
+using testutil::Gauss;
 
 // Background of each Bayer site: a texture in 40..199 DN.
 double background(int x, int y) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/shared/pipeline/pipeline_test_util.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -19,19 +21,7 @@ constexpr int kW = 40;
 constexpr int kH = 30;
 constexpr std::size_t kN = static_cast<std::size_t>(kW) * kH;
 
-// Platform-independent Gaussian (Box-Muller on mt19937's integers).
-class Gauss {
- public:
-  explicit Gauss(std::uint32_t seed) : rng_(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(rng_() >> 8) + 0.5) / 16777216.0;
-    const double u2 = (static_cast<double>(rng_() >> 8) + 0.5) / 16777216.0;
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-
- private:
-  std::mt19937 rng_;
-};
+using testutil::Gauss;
 
 // The synthetic cell: a plane 3 m + 1 cm per column, noise 1 cm (x < 27) or 5 cm (x >= 27);
 // amplitude 0.3 with 0.004 noise. Pixels (0,0) and (2,0) read invalid (as in training, below).
