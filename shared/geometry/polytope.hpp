@@ -98,4 +98,17 @@ class FixedPolytope final : private detail::PolytopeStorage<MaxVertices, MaxPlan
   }
 };
 
+// A polytope over caller-owned storage, for capacities chosen at run time (from a board file).
+// The storage must outlive it.
+class SpanPolytope final : public Polytope {
+ public:
+  SpanPolytope(std::span<Vec3> vertices, std::span<Plane> planes)
+      : Polytope(vertices.data(), vertices.size(), planes.data(), planes.size()) {}
+  SpanPolytope(const SpanPolytope&) = delete;
+  SpanPolytope& operator=(const Polytope& o) {
+    assign(o);
+    return *this;
+  }
+};
+
 }  // namespace vigil::geo

@@ -168,6 +168,7 @@ ColourSegmenter::ColourSegmenter(const ColourBackgroundModel& model,
         "[0, 1], max_gain_change in (0, 1) required");
   if (params.morphology.dilate_px < 0 || params.morphology.dilate_px > 8)
     throw std::invalid_argument("ColourSegmenter: morphology.dilate_px must be in 0..8");
+  sigma_dn_ = model.sigma_dn;
   upper_q7_.resize(n);
   lower_q7_.resize(n);
   base_thr_q4_.resize(n);
@@ -187,6 +188,19 @@ ColourSegmenter::ColourSegmenter(const ColourBackgroundModel& model,
   gain_ = GainEstimator(model.mean_dn, width_, height_, params.gain_grid_step, params.gain_min_dn,
                         params.gain_max_dn);
   row_diff_.assign(2 * static_cast<std::size_t>(width_), 0);
+}
+
+bool ColourSegmenter::set_threshold(float k_sigma, float min_margin_dn) {
+  if (!(std::isfinite(k_sigma) && k_sigma >= 0.0f && k_sigma <= 1e3f) ||
+      !(std::isfinite(min_margin_dn) && min_margin_dn >= 0.0f && min_margin_dn <= 255.0f))
+    return false;
+  params_.k_sigma = k_sigma;
+  params_.min_margin_dn = min_margin_dn;
+  for (std::size_t i = 0; i < base_thr_q4_.size(); ++i) {
+    const float thr = std::min(std::max(k_sigma * sigma_dn_[i], min_margin_dn), 255.0f);
+    base_thr_q4_[i] = static_cast<std::uint16_t>(std::lround(16.0f * thr));
+  }
+  return true;
 }
 
 SegmentStats ColourSegmenter::segment(const BayerFrame& frame, ImageView<std::uint8_t> mask) {

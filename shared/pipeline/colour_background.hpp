@@ -116,6 +116,11 @@ class ColourSegmenter {
   // shape). Deterministic, no heap: O(pixels).
   SegmentStats segment(const BayerFrame& frame, ImageView<std::uint8_t> mask);
 
+  // Run-time change of the difference threshold (the gateway's configuration): recomputes the
+  // per-site thresholds in place, no heap. Returns false (nothing changed) for values outside
+  // k_sigma in [0, 1000], min_margin_dn in [0, 255]. O(pixels).
+  bool set_threshold(float k_sigma, float min_margin_dn);
+
   int width() const { return width_; }
   int height() const { return height_; }
   const ColourSegmentParams& params() const { return params_; }
@@ -130,6 +135,7 @@ class ColourSegmenter {
   // max(k_sigma * sigma, min_margin_dn) x 16.
   std::vector<std::uint16_t> upper_q7_, lower_q7_;
   std::vector<std::uint16_t> base_thr_q4_;
+  std::vector<float> sigma_dn_;         // the model's noise, kept for set_threshold()
   std::vector<std::uint8_t> row_diff_;  // two rows of per-site differences
   GainEstimator gain_;
   MaskMorphology morphology_;

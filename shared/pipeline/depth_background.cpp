@@ -254,6 +254,19 @@ DepthSegmenter::DepthSegmenter(const DepthBackgroundModel& model, const DepthSeg
   if (params.median3x3) filtered_.assign(n, 0.0f);
 }
 
+bool DepthSegmenter::set_range_margin(float k_sigma, float min_margin_m) {
+  if (!finite_nonneg(k_sigma) || !finite_nonneg(min_margin_m)) return false;
+  params_.k_sigma = k_sigma;
+  params_.min_margin_m = min_margin_m;
+  for (std::size_t i = 0; i < threshold_.size(); ++i) {
+    // background_ is 0 exactly where the background is unknown (threshold stays +inf there).
+    if (background_[i] > 0.0f) {
+      threshold_[i] = background_[i] - std::max(k_sigma * sigma_[i], min_margin_m);
+    }
+  }
+  return true;
+}
+
 SegmentStats DepthSegmenter::segment(const DepthFrame& frame, ImageView<std::uint8_t> classes) {
   SegmentStats st;
   ++counters_.frames;

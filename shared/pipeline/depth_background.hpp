@@ -122,6 +122,11 @@ class DepthSegmenter {
   // Deterministic, no heap: O(pixels).
   SegmentStats segment(const DepthFrame& frame, ImageView<std::uint8_t> classes);
 
+  // Run-time change of the range margin (the gateway's configuration): recomputes the
+  // thresholds in place, no heap. Returns false (nothing changed) for a negative or non-finite
+  // value. O(pixels).
+  bool set_range_margin(float k_sigma, float min_margin_m);
+
   int width() const { return width_; }
   int height() const { return height_; }
   const DepthSegmentParams& params() const { return params_; }

@@ -39,5 +39,10 @@ struct ImageView {
 inline constexpr std::uint8_t kBackground = 0;
 inline constexpr std::uint8_t kForeground = 1;
 inline constexpr std::uint8_t kInvalid = 2;
+// kRobot (B.a, robot_render.hpp): a foreground or invalid pixel explained by the robot's
+// virtual detection (its surface, or its own shadow: whatever lies behind it along the ray). Not
+// an unknown object; the robot's shadow is handed on as the robot's virtual detection instead
+// (principle 2 of ARCHITECTURE.md).
+inline constexpr std::uint8_t kRobot = 3;
 
 }  // namespace vigil::pipeline

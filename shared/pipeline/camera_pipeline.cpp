@@ -1,0 +1,721 @@
+#include "shared/pipeline/camera_pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shared/pipeline/cone_hull.hpp"
+#include "shared/pipeline/labelling.hpp"
+#include "shared/pipeline/lift.hpp"
+#include "shared/pipeline/object_summary.hpp"
+#include "shared/pipeline/robot_render.hpp"
+#include "shared/pipeline/safety_distance.hpp"
+#include "shared/pipeline/unseen_mask.hpp"
+#include "shared/pipeline/unseen_space.hpp"
+
+namespace vigil::pipeline {
+
+namespace {
+
+std::uint64_t steady_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count());
+}
+
+bool finite_nonneg(float v) {
+  return std::isfinite(v) && v >= 0.0f;
+}
+
+bool valid_settings(const PipelineSettings& s) {
+  return s.level >= 0 && s.level <= 5 && finite_nonneg(s.depth_k_sigma) &&
+         s.depth_k_sigma <= 1e3f && finite_nonneg(s.depth_min_margin_m) &&
+         s.depth_min_margin_m <= 10.0f && finite_nonneg(s.colour_min_margin_dn) &&
+         s.colour_min_margin_dn <= 255.0f && s.min_object_pixels >= 1 &&
+         s.min_object_pixels <= 1 << 20 && finite_nonneg(s.surface_margin_m) &&
+         s.surface_margin_m <= 10.0f && finite_nonneg(s.safety_margin_m) &&
+         s.safety_margin_m <= 10.0f;
+}
+
+// Times one stage into result.stage_ns.
+class StageTimer {
+ public:
+  explicit StageTimer(FrameResult& r) : r_(r), t_(steady_ns()) {}
+  void lap(Stage s) {
+    const std::uint64_t now = steady_ns();
+    r_.stage_ns[static_cast<std::size_t>(s)] = now - t_;
+    t_ = now;
+  }
+
+ private:
+  FrameResult& r_;
+  std::uint64_t t_;
+};
+
+}  // namespace
+
+struct CameraPipeline::Impl {
+  struct ObjectRecord {
+    const Component* component = nullptr;
+    wire::ObjectKind kind = wire::ObjectKind::kDetected;
+    ObjectSummary summary;
+  };
+
+  Impl(const cam::CameraModel& cam, const robot::KinematicModel& rob, const geo::Aabb& volume,
+       const PipelineCapacity& cap, const PipelineSettings& s)
+      : camera(cam),
+        robot_model(rob),
+        monitored(volume),
+        capacity(cap),
+        settings(s),
+        depth(cam.type == cam::SensorType::kPmd),
+        width(cam.intrinsics.width),
+        height(cam.intrinsics.height),
+        pixel_count(static_cast<std::size_t>(width) * static_cast<std::size_t>(height)),
+        detected(LabellingCapacity{width, height, cap.max_objects, cap.max_pixels_per_object,
+                                   cap.max_hull_vertices}),
+        unseen(LabellingCapacity{width, height, cap.max_unseen_objects, cap.max_pixels_per_object,
+                                 cap.max_hull_vertices}),
+        robot_parts(LabellingCapacity{width, height, cap.max_objects, 1, cap.max_hull_vertices}),
+        rays(cam, volume),
+        cones(cam, volume, cap.max_hull_vertices),
+        // The robot's rendered silhouette grows by what the segmentation adds at its border
+        // (pixel footprints, the closing; colour: the 2x2 Bayer quads), so that the fringe the
+        // segmentation puts around the robot is robot, not unknown (robot_render.hpp).
+        renderer(cam, recommended_cover_px(cam.type, MorphologyOptions{})),
+        outside(cam, volume) {
+    classes.assign(pixel_count, kInvalid);
+    robot_range.assign(pixel_count, std::numeric_limits<float>::infinity());
+    robot_mask.assign(pixel_count, 0);
+    unseen_pixels.assign(pixel_count, 0);
+    no_components.ok = true;
+    // Detected objects, unseen regions, robot parts (level 5).
+    const std::size_t max_entries = 2 * static_cast<std::size_t>(cap.max_objects) +
+                                    static_cast<std::size_t>(cap.max_unseen_objects) +
+                                    kMaxOutsidePieces;
+    entries.resize(max_entries);
+    records.resize(max_entries);
+    // Every pixel is in at most one object; a reduced object lists its silhouette corners.
+    const std::size_t corners = static_cast<std::size_t>(cap.max_hull_vertices) + 4;
+    samples.resize(std::max(pixel_count, max_entries * corners));
+    points.resize(2 * samples.size());
+    const std::size_t vcap = cone_vertex_capacity(cap.max_hull_vertices);
+    const std::size_t pcap = cone_plane_capacity(cap.max_hull_vertices);
+    // Cones: one per (object, tile) piece; every tile may hold a detected and an unseen piece.
+    tile = cap.cone_tile_px > 0 ? cap.cone_tile_px : std::max(width, height);
+    tiles_x = (width + tile - 1) / tile;
+    tiles_y = (height + tile - 1) / tile;
+    const std::size_t max_cones =
+        std::max(max_entries, 2 * static_cast<std::size_t>(tiles_x) * tiles_y +
+                                  static_cast<std::size_t>(cap.max_objects) + kMaxOutsidePieces);
+    entries.resize(std::max(max_entries, max_cones));
+    hull_vertices.resize(max_cones * vcap);
+    vertex_store.resize(max_cones * vcap);
+    plane_store.resize(max_cones * pcap);
+    band_lo.assign(static_cast<std::size_t>(tiles_x) * tile, 0);
+    band_hi.assign(static_cast<std::size_t>(tiles_x) * tile, -1);
+    band_range.assign(static_cast<std::size_t>(tiles_x), 0.0f);
+    band_used.assign(static_cast<std::size_t>(tiles_x), 0);
+    piece_points.resize(2 * static_cast<std::size_t>(tile) + 2);
+    piece_hull.resize(piece_points.size() + 1);
+    for (std::size_t i = 0; i < max_cones; ++i) {
+      hulls.push_back(std::make_unique<geo::SpanPolytope>(
+          std::span<geo::Vec3>(vertex_store).subspan(i * vcap, vcap),
+          std::span<geo::Plane>(plane_store).subspan(i * pcap, pcap)));
+    }
+    hull_ptrs.assign(max_cones + kMaxOutsidePieces, nullptr);
+    kinds.assign(max_cones + kMaxOutsidePieces, wire::ObjectKind::kDetected);
+    if (depth) {
+      depth_learner.emplace(width, height, DepthLearnParams{});
+    } else {
+      colour_learner.emplace(width, height, ColourLearnParams{});
+    }
+  }
+
+  void require_learned() const {
+    if (!(depth ? depth_segmenter.has_value() : colour_segmenter.has_value())) {
+      throw std::logic_error("CameraPipeline: process() before finish_learning()");
+    }
+  }
+
+  ImageView<const float> range_view(const DepthFrame* df) const {
+    if (df == nullptr) return {};
+    return {width, height, df->range_m};
+  }
+
+  // Records the components of one labelling as objects of `kind`.
+  void collect(const LabellingResult& lr, wire::ObjectKind kind, const DepthFrame* df,
+               std::size_t& n, bool& overflow) {
+    // Unseen regions and colour objects have no range: their cones are whole cones.
+    const ImageView<const float> range =
+        kind == wire::ObjectKind::kUnseen ? ImageView<const float>{} : range_view(df);
+    for (const Component& c : lr.components) {
+      if (n >= records.size()) {
+        overflow = true;  // cannot happen: capacities add up; counted if it ever does
+        return;
+      }
+      ObjectRecord& rec = records[n++];
+      rec.component = &c;
+      rec.kind = kind;
+      rec.summary = summarize(c, range);
+      if (kind == wire::ObjectKind::kRobot) {
+        // The robot part's cone starts at the rendered robot surface.
+        rec.summary.min_range_m = robot_min_range(c);
+        // Only the silhouette is used: a short pixel list is no loss here.
+        rec.summary.flags = (c.overflow || c.silhouette_is_box) ? wire::object_flag::kMerged : 0;
+      }
+      if (rec.summary.flags != 0) overflow = true;
+    }
+  }
+
+  // Nearest rendered robot range over a robot part's pixels.
+  float robot_min_range(const Component& c) const {
+    float m = std::numeric_limits<float>::infinity();
+    for (const Run& run : c.runs) {
+      const float* row = robot_range.data() + static_cast<std::size_t>(run.y) * width;
+      for (int x = run.x0; x <= run.x1; ++x)
+        m = std::min(m, row[x]);
+    }
+    return m;
+  }
+
+  const FrameResult& run(const DepthFrame* df, const BayerFrame* bf, const FrameMeta& meta,
+                         const RobotJoints* robot);
+  void list_pixels(FrameResult& r, std::size_t n, const DepthFrame* df, bool& overflow);
+  void lift_points(FrameResult& r, std::size_t n, bool& overflow, bool& degraded);
+  std::size_t build_hulls(FrameResult& r, std::size_t n, const DepthFrame* df, bool& overflow,
+                          bool& degraded);
+  // One cone into slot `slot`; false when the pool is full.
+  bool add_cone(std::size_t& slot, std::span<const geo::Pixel> silhouette, double start,
+                const ObjectRecord& rec, std::uint8_t flags, std::size_t& vertices, bool& overflow,
+                bool& degraded);
+  void tiled_cones(const ObjectRecord& rec, const DepthFrame* df, std::size_t& slot,
+                   std::size_t& vertices, bool& overflow, bool& degraded);
+  void distance(FrameResult& r, std::size_t hull_count, const robot::RobotGeometry& g);
+
+  static constexpr std::size_t kMaxOutsidePieces = kMaxUnseenPieces;
+
+  cam::CameraModel camera;
+  robot::KinematicModel robot_model;
+  geo::Aabb monitored;
+  PipelineCapacity capacity;
+  PipelineSettings settings;
+  bool depth;
+  int width;
+  int height;
+  std::size_t pixel_count;
+
+  std::optional<DepthBackgroundLearner> depth_learner;
+  std::optional<ColourBackgroundLearner> colour_learner;
+  std::optional<DepthSegmenter> depth_segmenter;
+  std::optional<ColourSegmenter> colour_segmenter;
+
+  std::vector<std::uint8_t> classes;
+  std::vector<float> robot_range;
+  std::vector<std::uint8_t> robot_mask;     // 1 where the rendered robot is (virtual detection)
+  std::vector<std::uint8_t> unseen_pixels;  // A.b input of the unseen regions (unseen_mask)
+  Labeller detected;
+  Labeller unseen;
+  Labeller robot_parts;
+  LabellingResult no_components;  // an empty labelling (ok, nothing found)
+  RayTable rays;
+  ConeHullBuilder cones;
+  RobotRenderer renderer;
+  UnseenSpace outside;
+  robot::LinkPoses link_poses;
+  robot::RobotGeometry geometry;
+  SafetyZone zone;
+
+  std::vector<ObjectRecord> records;
+  std::vector<wire::ObjectEntry> entries;
+  std::vector<wire::PixelSample> samples;
+  std::vector<wire::Point3f> points;
+  std::vector<wire::Point3f> hull_vertices;
+  std::vector<geo::Vec3> vertex_store;
+  std::vector<geo::Plane> plane_store;
+  std::vector<std::unique_ptr<geo::SpanPolytope>> hulls;
+  std::vector<const geo::Polytope*> hull_ptrs;
+  std::vector<wire::ObjectKind> kinds;
+  // A.d tiling (build_hulls): tile size, counts, and the scratch of one band of tile rows.
+  int tile = 16;
+  int tiles_x = 1;
+  int tiles_y = 1;
+  std::vector<int> band_lo, band_hi;  // per tile column and row within the band: extremes
+  std::vector<float> band_range;      // per tile column: nearest range of the piece
+  std::vector<std::uint8_t> band_used;
+  std::vector<geo::Pixel> piece_points;
+  std::vector<geo::Pixel> piece_hull;
+
+  FrameResult result;
+  PipelineCounters counters;
+};
+
+void CameraPipeline::Impl::list_pixels(FrameResult& r, std::size_t n, const DepthFrame* df,
+                                       bool& overflow) {
+  std::size_t used = 0;
+  const auto per_object = static_cast<std::size_t>(capacity.max_pixels_per_object);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ObjectRecord& rec = records[i];
+    const ImageView<const float> range =
+        rec.kind == wire::ObjectKind::kDetected ? range_view(df) : ImageView<const float>{};
+    const std::size_t room = std::min(per_object, samples.size() - used);
+    const PixelListResult pl =
+        object_pixel_samples(*rec.component, rec.summary, range,
+                             std::span<wire::PixelSample>(samples).subspan(used, room));
+    wire::ObjectEntry& e = entries[i];
+    e.kind = rec.kind;
+    e.count = static_cast<std::uint32_t>(pl.count);
+    e.flags = rec.summary.flags;
+    if (pl.reduced) {
+      e.flags |= wire::object_flag::kMerged;
+      overflow = true;
+    }
+    used += pl.count;
+  }
+  r.objects = std::span<const wire::ObjectEntry>(entries.data(), n);
+  r.pixels = std::span<const wire::PixelSample>(samples.data(), used);
+}
+
+void CameraPipeline::Impl::lift_points(FrameResult& r, std::size_t n, bool& overflow,
+                                       bool& degraded) {
+  (void)overflow;
+  std::size_t in = 0, out = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t count = entries[i].count;
+    const LiftStats st = lift_object(rays, entries[i].kind, r.pixels.subspan(in, count),
+                                     std::span<wire::Point3f>(points).subspan(out, 2 * count));
+    if (!st.ok) degraded = true;
+    entries[i].count = static_cast<std::uint32_t>(2 * count);  // level 3 counts points
+    in += count;
+    out += 2 * count;
+  }
+  r.points = std::span<const wire::Point3f>(points.data(), out);
+}
+
+bool CameraPipeline::Impl::add_cone(std::size_t& slot, std::span<const geo::Pixel> silhouette,
+                                    double start, const ObjectRecord& rec, std::uint8_t flags,
+                                    std::size_t& vertices, bool& overflow, bool& degraded) {
+  if (slot >= hulls.size()) {
+    overflow = true;
+    return false;
+  }
+  geo::Polytope& hull = *hulls[slot];
+  const ConeResult cr = cones.build(silhouette, start, hull);
+  if (cr.status == ConeStatus::kBoxSilhouette) {
+    overflow = true;
+    flags |= wire::object_flag::kMerged;
+  }
+  if (!cr.ok()) degraded = true;
+  hull_ptrs[slot] = &hull;
+  kinds[slot] = rec.kind;
+  wire::ObjectEntry& e = entries[slot];
+  e.kind = rec.kind;
+  e.flags = flags;
+  const std::size_t written =
+      write_vertices(hull, std::span<wire::Point3f>(hull_vertices).subspan(vertices));
+  e.count = static_cast<std::uint32_t>(written);
+  vertices += written;
+  ++slot;
+  return true;
+}
+
+// The cones of one object, one per image tile it touches: the runs are cut at the tile
+// borders, each piece's silhouette is the hull of its row extremes (hull2d), and a depth-detected
+// piece starts at its own nearest range. Every pixel of the object is in exactly one piece, so
+// the union of the pieces' cones covers what the object's single cone covers where it matters
+// (the object's pixels), with less of the space between its parts. O(pixels of the object).
+void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame* df,
+                                       std::size_t& slot, std::size_t& vertices, bool& overflow,
+                                       bool& degraded) {
+  const Component& c = *rec.component;
+  const bool measured = depth && rec.kind == wire::ObjectKind::kDetected && df != nullptr;
+  const std::size_t first_slot = slot;
+  const std::size_t first_vertex = vertices;
+  auto emit_band = [&](int band) -> bool {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      if (band_used[static_cast<std::size_t>(tx)] == 0) continue;
+      band_used[static_cast<std::size_t>(tx)] = 0;
+      std::size_t n = 0;
+      for (int row = 0; row < tile; ++row) {
+        const std::size_t i = static_cast<std::size_t>(tx) * tile + row;
+        if (band_lo[i] > band_hi[i]) continue;
+        piece_points[n++] = {band_lo[i], band * tile + row};
+        piece_points[n++] = {band_hi[i], band * tile + row};
+        band_lo[i] = 0;
+        band_hi[i] = -1;
+      }
+      const std::size_t corners =
+          geo::hull2d(std::span<geo::Pixel>(piece_points.data(), n), piece_hull);
+      const double start = measured ? cone_start_range(band_range[static_cast<std::size_t>(tx)],
+                                                       settings.surface_margin_m)
+                                    : 0.0;
+      if (!add_cone(slot, std::span<const geo::Pixel>(piece_hull.data(), corners), start, rec,
+                    rec.summary.flags, vertices, overflow, degraded)) {
+        return false;
+      }
+    }
+    return true;
+  };
+  const auto reset_band = [&]() {
+    std::fill(band_lo.begin(), band_lo.end(), 0);
+    std::fill(band_hi.begin(), band_hi.end(), -1);
+    std::fill(band_used.begin(), band_used.end(), 0);
+  };
+  int band = -1;
+  bool full = false;
+  for (const Run& run : c.runs) {
+    const int b = run.y / tile;
+    if (b != band) {
+      if (band >= 0 && !emit_band(band)) {
+        full = true;
+        break;
+      }
+      band = b;
+    }
+    const int row = run.y - band * tile;
+    for (int tx = run.x0 / tile; tx <= run.x1 / tile; ++tx) {
+      const int x0 = std::max<int>(run.x0, tx * tile);
+      const int x1 = std::min<int>(run.x1, tx * tile + tile - 1);
+      const std::size_t i = static_cast<std::size_t>(tx) * tile + row;
+      auto& used = band_used[static_cast<std::size_t>(tx)];
+      float& nearest = band_range[static_cast<std::size_t>(tx)];
+      if (used == 0) {
+        used = 1;
+        nearest = std::numeric_limits<float>::infinity();
+      }
+      if (band_lo[i] > band_hi[i]) {
+        band_lo[i] = x0;
+        band_hi[i] = x1;
+      } else {
+        band_lo[i] = std::min(band_lo[i], x0);
+        band_hi[i] = std::max(band_hi[i], x1);
+      }
+      if (measured) {
+        const float* rr = df->range_m.data() + static_cast<std::size_t>(run.y) * width;
+        for (int x = x0; x <= x1; ++x) {
+          // An unusable range makes the piece's cone start at the camera (range 0).
+          nearest = (std::isfinite(rr[x]) && rr[x] > 0.0f) ? std::min(nearest, rr[x]) : 0.0f;
+        }
+      }
+    }
+  }
+  if (!full && band >= 0 && !emit_band(band)) full = true;
+  if (full) {
+    // The pool is full: this object's pieces become its one whole cone (conservative), flagged.
+    reset_band();
+    slot = first_slot;
+    vertices = first_vertex;
+    const double start =
+        measured ? cone_start_range(rec.summary.min_range_m, settings.surface_margin_m) : 0.0;
+    add_cone(slot, c.silhouette, start, rec,
+             static_cast<std::uint8_t>(rec.summary.flags | wire::object_flag::kMerged), vertices,
+             overflow, degraded);
+    overflow = true;
+  }
+}
+
+std::size_t CameraPipeline::Impl::build_hulls(FrameResult& r, std::size_t n, const DepthFrame* df,
+                                              bool& overflow, bool& degraded) {
+  std::size_t vertices = 0;
+  std::size_t slot = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ObjectRecord& rec = records[i];
+    if (rec.kind == wire::ObjectKind::kRobot) {
+      // The robot's virtual detection (its shadow cone): whole silhouette, from its surface.
+      add_cone(slot, rec.component->silhouette,
+               depth ? cone_start_range(rec.summary.min_range_m, 0.0) : 0.0, rec, rec.summary.flags,
+               vertices, overflow, degraded);
+      continue;
+    }
+    tiled_cones(rec, df, slot, vertices, overflow, degraded);
+  }
+  r.objects = std::span<const wire::ObjectEntry>(entries.data(), slot);
+  r.hull_vertices = std::span<const wire::Point3f>(hull_vertices.data(), vertices);
+  r.hulls = std::span<const geo::Polytope* const>(hull_ptrs.data(), slot);
+  return slot;
+}
+
+void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
+                                    const robot::RobotGeometry& g) {
+  wire::MinimumDistance& d = r.distance;
+  d.frame = r.info;
+  // The space outside this camera's view volume counts as occupied (unseen).
+  std::size_t n = hull_count;
+  for (const geo::Polytope* piece : outside.pieces()) {
+    if (n >= hull_ptrs.size()) break;
+    hull_ptrs[n] = piece;
+    kinds[n] = wire::ObjectKind::kUnseen;
+    ++n;
+  }
+  if (!build_safety_zone(g, settings.safety_margin_m, zone)) {
+    d.distance = 0.0f;
+    r.info.flags |= wire::frame_flag::kDegraded;
+    d.frame = r.info;
+    return;
+  }
+  const ZoneDistance zd =
+      minimum_distance(zone, std::span<const geo::Polytope* const>(hull_ptrs.data(), n),
+                       std::span<const wire::ObjectKind>(kinds.data(), n));
+  if (!zd.valid) {
+    d.distance = 0.0f;
+    r.info.flags |= wire::frame_flag::kDegraded;
+    d.frame = r.info;
+    return;
+  }
+  d.object_count = static_cast<std::uint16_t>(std::min(zd.objects, 0xFFFF));
+  if (zd.object < 0) {
+    d.distance = std::numeric_limits<float>::infinity();
+    d.flags |= wire::distance_flag::kNoObject;
+    return;
+  }
+  // Rounded down to float: never reports more than the computed distance.
+  float dist = static_cast<float>(zd.distance);
+  if (static_cast<double>(dist) > zd.distance) dist = std::nextafter(dist, 0.0f);
+  d.distance = std::max(dist, 0.0f);
+  d.robot_point = {static_cast<float>(zd.robot_point.x()), static_cast<float>(zd.robot_point.y()),
+                   static_cast<float>(zd.robot_point.z())};
+  d.object_point = {static_cast<float>(zd.object_point.x()),
+                    static_cast<float>(zd.object_point.y()),
+                    static_cast<float>(zd.object_point.z())};
+  if (zd.unseen) d.flags |= wire::distance_flag::kUnseenSpaceClosest;
+}
+
+const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFrame* bf,
+                                             const FrameMeta& meta, const RobotJoints* robot) {
+  require_learned();
+  FrameResult& r = result;
+  r = FrameResult{};
+  r.level = settings.level;
+  r.info.frame_number = meta.frame_number;
+  r.info.camera = depth ? wire::CameraKind::kDepth : wire::CameraKind::kColour;
+  ++counters.frames;
+  const ImageView<std::uint8_t> cls(width, height, classes);
+  StageTimer timer(r);
+
+  // A.a. A corrupt frame carries no measurement: every ray is unseen.
+  bool shape_ok = true;
+  bool degraded = false;
+  if (meta.corrupt) {
+    ++counters.corrupt_frames;
+    std::fill(classes.begin(), classes.end(), kInvalid);
+    degraded = true;
+  } else if (settings.level >= 1) {
+    const SegmentStats st =
+        depth ? depth_segmenter->segment(*df, cls) : colour_segmenter->segment(*bf, cls);
+    shape_ok = st.ok;
+    if (!depth && st.gain_clamped) degraded = true;
+  } else {
+    shape_ok = depth
+                   ? (df->width == width && df->height == height &&
+                      df->range_m.size() == pixel_count && df->valid.size() == pixel_count)
+                   : (bf->width == width && bf->height == height && bf->raw.size() == pixel_count);
+  }
+  if (!shape_ok) {
+    ++counters.rejected_frames;
+    return r;
+  }
+  r.ok = true;
+  timer.lap(Stage::kSegment);
+  auto finish = [&](bool overflow) -> const FrameResult& {
+    if (overflow) {
+      r.info.flags |= wire::frame_flag::kCapacityOverflow;
+      ++counters.overflow_frames;
+    }
+    if (degraded) r.info.flags |= wire::frame_flag::kDegraded;
+    if (r.level == 5) r.distance.frame = r.info;
+    return r;
+  };
+  if (settings.level == 0) return finish(false);
+  r.classes = cls;
+  if (settings.level == 1) return finish(false);
+
+  // B.a (level 5 only; lower levels leave it to the gateway, paper III.C): the robot at the
+  // robot state's configuration, rendered into this camera, explains its own pixels.
+  bool robot_known = false;
+  if (settings.level == 5) {
+    const bool fresh = robot != nullptr && robot->dof == robot_model.dof &&
+                       robot->measured_ns <= meta.capture_ns + settings.max_robot_state_age_ns &&
+                       meta.capture_ns <= robot->measured_ns + settings.max_robot_state_age_ns;
+    if (fresh) {
+      r.info.robot_state_sequence = robot->sequence;
+      const std::span<const double> q(robot->q.data(), static_cast<std::size_t>(robot->dof));
+      robot_known = robot::forward_kinematics(robot_model, q, link_poses) &&
+                    robot::world_geometry(robot_model, link_poses, geometry);
+    }
+    if (!robot_known) {
+      // Nowhere known for the robot: nothing is known to be safe.
+      ++counters.stale_robot_frames;
+      r.info.flags |= wire::frame_flag::kRobotStateStale;
+      r.distance.distance = 0.0f;
+      timer.lap(Stage::kVirtualRobot);
+      return finish(false);
+    }
+    const ImageView<float> rr(width, height, robot_range);
+    const RobotRenderStats rs = renderer.render(geometry, 0.0f, rr);
+    if (!rs.ok) degraded = true;
+    const RobotClassifyStats cs =
+        depth ? classify_robot_depth(cls, range_view(df),
+                                     df->amplitude.size() == pixel_count
+                                         ? ImageView<const float>(width, height, df->amplitude)
+                                         : ImageView<const float>{},
+                                     rr)
+              : classify_robot_colour(cls, rr);
+    if (!cs.ok) degraded = true;
+    for (std::size_t i = 0; i < pixel_count; ++i) {
+      robot_mask[i] = std::isfinite(robot_range[i]) ? 1 : 0;
+    }
+    timer.lap(Stage::kVirtualRobot);
+  }
+
+  // A.b: detected objects, and unseen regions (invalid rays; a corrupt frame: all of it).
+  LabellingParams fg;
+  fg.min_pixels = settings.min_object_pixels;
+  fg.foreground = kForeground;
+  const LabellingResult& objects = detected.label(cls, fg);
+  // Unseen: the invalid rays grown by one pixel (their neighbours' returns are mixtures).
+  const ImageView<std::uint8_t> blind_mask(width, height, unseen_pixels);
+  const std::uint32_t unseen_count = unseen_mask(cls, blind_mask);
+  LabellingParams inv;
+  inv.min_pixels = 1;  // unseen space is never noise
+  inv.foreground = kForeground;
+  // Nothing unseen (the usual colour frame): an empty labelling, without the pass.
+  const LabellingResult& blind = unseen_count > 0 ? unseen.label(blind_mask, inv) : no_components;
+  bool overflow = objects.object_overflow || blind.object_overflow;
+  std::size_t n = 0;
+  collect(objects, wire::ObjectKind::kDetected, df, n, overflow);
+  collect(blind, wire::ObjectKind::kUnseen, df, n, overflow);
+  if (robot_known) {
+    LabellingParams rp;
+    rp.min_pixels = 1;
+    rp.foreground = 1;
+    const LabellingResult& parts =
+        robot_parts.label(ImageView<const std::uint8_t>(width, height, robot_mask), rp);
+    collect(parts, wire::ObjectKind::kRobot, df, n, overflow);
+  }
+  timer.lap(Stage::kLabel);
+
+  if (settings.level == 2 || settings.level == 3) {
+    list_pixels(r, n, df, overflow);
+    if (settings.level == 2) return finish(overflow);
+    lift_points(r, n, overflow, degraded);
+    timer.lap(Stage::kLift);
+    return finish(overflow);
+  }
+
+  // A.d (levels 4, 5).
+  const std::size_t hull_count = build_hulls(r, n, df, overflow, degraded);
+  timer.lap(Stage::kHull);
+  if (settings.level == 4) return finish(overflow);
+
+  // C.a / C.b.
+  distance(r, hull_count, geometry);
+  timer.lap(Stage::kDistance);
+  return finish(overflow);
+}
+
+CameraPipeline::CameraPipeline(const cam::CameraModel& camera, const robot::KinematicModel& robot,
+                               const geo::Aabb& monitored_volume, const PipelineCapacity& capacity,
+                               const PipelineSettings& settings) {
+  const auto& in = camera.intrinsics;
+  if (in.width <= 0 || in.height <= 0 || in.width > 65535 || in.height > 65535 || !(in.fx > 0) ||
+      !(in.fy > 0)) {
+    throw std::invalid_argument("CameraPipeline: invalid camera intrinsics");
+  }
+  if (monitored_volume.empty())
+    throw std::invalid_argument("CameraPipeline: empty monitored volume");
+  if (capacity.max_objects < 1 || capacity.max_unseen_objects < 1 ||
+      capacity.max_pixels_per_object < 1 || capacity.max_hull_vertices < 4) {
+    throw std::invalid_argument(
+        "CameraPipeline: capacities need max_objects, max_unseen_objects, max_pixels_per_object "
+        ">= 1 and max_hull_vertices >= 4");
+  }
+  if (!valid_settings(settings)) throw std::invalid_argument("CameraPipeline: invalid settings");
+  impl_ = std::make_unique<Impl>(camera, robot, monitored_volume, capacity, settings);
+}
+
+CameraPipeline::~CameraPipeline() = default;
+
+int CameraPipeline::learning_frames() const {
+  return impl_->depth ? DepthLearnParams{}.frames : ColourLearnParams{}.frames;
+}
+
+void CameraPipeline::learn(const DepthFrame& frame) {
+  if (!impl_->depth_learner) throw std::invalid_argument("CameraPipeline: not learning depth");
+  impl_->depth_learner->add(frame);
+}
+
+void CameraPipeline::learn(const BayerFrame& frame) {
+  if (!impl_->colour_learner) throw std::invalid_argument("CameraPipeline: not learning colour");
+  impl_->colour_learner->add(frame);
+}
+
+bool CameraPipeline::learning_done() const {
+  return impl_->depth ? (impl_->depth_learner && impl_->depth_learner->full())
+                      : (impl_->colour_learner && impl_->colour_learner->full());
+}
+
+void CameraPipeline::finish_learning() {
+  Impl& m = *impl_;
+  if (m.depth) {
+    if (!m.depth_learner) throw std::logic_error("CameraPipeline: background already learned");
+    DepthSegmentParams p;
+    p.k_sigma = m.settings.depth_k_sigma;
+    p.min_margin_m = m.settings.depth_min_margin_m;
+    DepthBackgroundModel model = m.depth_learner->finish();
+    // The amplitude cue when the camera delivers amplitude (a recording may not have it).
+    p.use_amplitude = !model.amplitude.empty();
+    m.depth_segmenter.emplace(model, p);
+    m.depth_learner.reset();
+  } else {
+    if (!m.colour_learner) throw std::logic_error("CameraPipeline: background already learned");
+    ColourSegmentParams p;
+    p.min_margin_dn = m.settings.colour_min_margin_dn;
+    m.colour_segmenter.emplace(m.colour_learner->finish(), p);
+    m.colour_learner.reset();
+  }
+}
+
+bool CameraPipeline::configure(const PipelineSettings& settings) {
+  Impl& m = *impl_;
+  if (!valid_settings(settings)) return false;
+  if (m.depth_segmenter &&
+      !m.depth_segmenter->set_range_margin(settings.depth_k_sigma, settings.depth_min_margin_m)) {
+    return false;
+  }
+  if (m.colour_segmenter && !m.colour_segmenter->set_threshold(m.colour_segmenter->params().k_sigma,
+                                                               settings.colour_min_margin_dn)) {
+    return false;
+  }
+  m.settings = settings;
+  return true;
+}
+
+const PipelineSettings& CameraPipeline::settings() const {
+  return impl_->settings;
+}
+
+const FrameResult& CameraPipeline::process(const DepthFrame& frame, const FrameMeta& meta,
+                                           const RobotJoints* robot) {
+  if (!impl_->depth) throw std::invalid_argument("CameraPipeline: depth frame for a colour camera");
+  return impl_->run(&frame, nullptr, meta, robot);
+}
+
+const FrameResult& CameraPipeline::process(const BayerFrame& frame, const FrameMeta& meta,
+                                           const RobotJoints* robot) {
+  if (impl_->depth) throw std::invalid_argument("CameraPipeline: colour frame for a depth camera");
+  return impl_->run(nullptr, &frame, meta, robot);
+}
+
+const cam::CameraModel& CameraPipeline::camera() const {
+  return impl_->camera;
+}
+
+const PipelineCounters& CameraPipeline::counters() const {
+  return impl_->counters;
+}
+
+}  // namespace vigil::pipeline

@@ -1,0 +1,156 @@
+#pragma once
+// The per-camera pipeline of the paper (section III.B), cut after the step its distributed
+// processing level names (Table I). One body of code for camera and gateway: the level moves the
+// cut, it never selects another implementation.
+//
+//   level 0  raw image                      (nothing computed)
+//   level 1  A.a segmentation image         (+ range, depth cameras)
+//   level 2  A.b object pixels              (detected objects, and unseen regions of depth
+//                                            cameras: rays with invalid depth)
+//   level 3  A.c object points              (per pixel: near and far point of its ray)
+//   level 4  A.d hull vertices              (the cone hull of each object)
+//   level 5  B.a + C.a/C.b minimum distance (robot virtual detection, safety zone, distance to
+//                                            every unknown object and to the space this camera
+//                                            cannot see; with the closest points)
+//
+// Start-up (constructor, learn(), finish_learning()) allocates everything from the capacities;
+// configure() and process() never allocate. Not thread-safe: one pipeline thread owns it.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "shared/camera/camera_model.hpp"
+#include "shared/geometry/polytope.hpp"
+#include "shared/geometry/types.hpp"
+#include "shared/pipeline/colour_background.hpp"
+#include "shared/pipeline/depth_background.hpp"
+#include "shared/pipeline/image.hpp"
+#include "shared/robot/kinematic_model.hpp"
+#include "shared/wire/payload_common.hpp"
+#include "shared/wire/payload_status.hpp"
+
+namespace vigil::pipeline {
+
+// Fixed capacities (from the board description).
+struct PipelineCapacity {
+  int max_objects = 32;              // detected objects per image (A.b; the last takes overflow)
+  int max_unseen_objects = 16;       // unseen regions per image (depth: invalid-ray components)
+  int max_pixels_per_object = 4096;  // pixel list of one object (levels 2, 3)
+  int max_hull_vertices = 64;        // silhouette corners of one object (A.d)
+  // A.d builds one cone per object and image tile of this many pixels square, so that a large
+  // or non-convex region (a person's outline, invalid rays wrapping around the robot) is not
+  // replaced by one convex hull that covers what lies between its parts. 0: one cone per object.
+  int cone_tile_px = 32;
+};
+
+// Run-time settings (the gateway's configuration message maps onto these; wire::Configuration).
+struct PipelineSettings {
+  int level = 5;                      // 0..5
+  float depth_k_sigma = 4.0f;         // A.a depth: noise multiples in front of the background
+  float depth_min_margin_m = 0.03f;   // A.a depth: ... and at least this much
+  float colour_min_margin_dn = 6.0f;  // A.a colour: difference threshold floor
+  int min_object_pixels = 1;          // A.b: smaller components are noise
+  float surface_margin_m = 0.05f;     // A.d depth: the measured surface may lie this far behind
+                                      // the truth (noise): the cone starts this much closer
+  float safety_margin_m = 0.0f;       // C.a: added to the robot's collision primitives
+  std::uint64_t max_robot_state_age_ns = 200'000'000;  // older robot state is stale (level 5)
+};
+
+// Robot configuration the gateway sent (or, standalone in simulation, the scenario's).
+struct RobotJoints {
+  std::uint32_t sequence = wire::kNoRobotState;
+  std::uint64_t measured_ns = 0;
+  int dof = 0;
+  std::array<double, robot::kMaxJoints> q{};
+};
+
+struct FrameMeta {
+  std::uint32_t frame_number = 0;
+  std::uint64_t capture_ns = 0;
+  bool corrupt = false;  // hal frame_flag::kCorrupt: every pixel is treated as invalid
+};
+
+// Stage times of the last process() call (steady clock), nanoseconds; 0 for skipped stages.
+enum class Stage : std::uint8_t {
+  kSegment,
+  kLabel,
+  kLift,
+  kHull,
+  kVirtualRobot,
+  kDistance,
+  kCount
+};
+inline constexpr const char* kStageNames[] = {"A.a segment", "A.b label", "A.c lift",
+                                              "A.d hull",    "B.a robot", "C.b distance"};
+
+struct FrameResult {
+  bool ok = false;       // false: frame rejected (wrong shape); nothing below is meaningful
+  int level = 0;         // the level this frame was processed at
+  wire::FrameInfo info;  // frame number, robot state sequence, frame_flag bits, camera kind
+  // Level >= 1: the segmentation image (kBackground / kForeground / kInvalid per pixel).
+  ImageView<const std::uint8_t> classes;
+  // Levels 2..4: the objects (entries: count, kind kDetected / kUnseen, flags kMerged), their
+  // elements concatenated in object order, as the wire payloads of PROTOCOL.md 5.3 want them.
+  std::span<const wire::ObjectEntry> objects;
+  std::span<const wire::PixelSample> pixels;     // level 2
+  std::span<const wire::Point3f> points;         // level 3 (2 per pixel: near, far)
+  std::span<const wire::Point3f> hull_vertices;  // level 4
+  std::span<const geo::Polytope* const> hulls;   // levels 4, 5: one per object, same order
+  // Level 5.
+  wire::MinimumDistance distance;
+  std::array<std::uint64_t, static_cast<std::size_t>(Stage::kCount)> stage_ns{};
+};
+
+struct PipelineCounters {
+  std::uint64_t frames = 0;
+  std::uint64_t rejected_frames = 0;
+  std::uint64_t corrupt_frames = 0;
+  std::uint64_t overflow_frames = 0;     // frames with any capacity overflow (flagged)
+  std::uint64_t stale_robot_frames = 0;  // level 5 without a fresh robot state
+};
+
+class CameraPipeline {
+ public:
+  // Throws std::invalid_argument for invalid camera intrinsics, an empty monitored volume,
+  // capacities below their minimum, or invalid settings.
+  CameraPipeline(const cam::CameraModel& camera, const robot::KinematicModel& robot,
+                 const geo::Aabb& monitored_volume, const PipelineCapacity& capacity,
+                 const PipelineSettings& settings);
+  ~CameraPipeline();
+  CameraPipeline(const CameraPipeline&) = delete;
+  CameraPipeline& operator=(const CameraPipeline&) = delete;
+
+  // Background learning at start-up (allocates): frames of the empty cell until
+  // learning_done(), then finish_learning(). Throws std::invalid_argument for a frame of the
+  // wrong kind or shape; finish_learning() throws std::logic_error before any frame.
+  int learning_frames() const;
+  void learn(const DepthFrame& frame);
+  void learn(const BayerFrame& frame);
+  bool learning_done() const;
+  void finish_learning();
+
+  // Applies new settings without allocating (thresholds are recomputed in place). Returns
+  // false and keeps the old settings when a value is out of range.
+  bool configure(const PipelineSettings& settings);
+  const PipelineSettings& settings() const;
+
+  // One frame, through the steps of settings().level. `robot` is the newest robot state (null:
+  // none). Level 5 without a robot state no older than max_robot_state_age_ns (against
+  // meta.capture_ns) reports distance 0 with frame_flag::kRobotStateStale: the robot's place is
+  // unknown, so nothing is known to be safe. The result and its spans stay valid until the next
+  // call. No heap.
+  const FrameResult& process(const DepthFrame& frame, const FrameMeta& meta,
+                             const RobotJoints* robot);
+  const FrameResult& process(const BayerFrame& frame, const FrameMeta& meta,
+                             const RobotJoints* robot);
+
+  const cam::CameraModel& camera() const;
+  const PipelineCounters& counters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vigil::pipeline

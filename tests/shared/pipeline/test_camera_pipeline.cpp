@@ -1,0 +1,226 @@
+// The pipeline facade (camera_pipeline.hpp) on the simulated demo workcell: every level runs,
+// its output decodes with the wire codec to what the pipeline produced, nothing is allocated
+// per frame, and the level-5 distance never exceeds the true distance (ground truth of the
+// simulator) in any frame of any camera.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shared/pipeline/camera_pipeline.hpp"
+#include "shared/pipeline/level_payload.hpp"
+#include "shared/wire/payload.hpp"
+#include "shared/wire/payload_objects.hpp"
+#include "shared/wire/payload_status.hpp"
+#include "sim_frames.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace vigil::pipeline {
+namespace {
+
+using test::SimCamera;
+
+PipelineCapacity capacity_for(const SimCamera& cam) {
+  PipelineCapacity c;
+  c.max_objects = 32;
+  c.max_unseen_objects = 32;
+  c.max_pixels_per_object = cam.depth() ? 19200 : 65536;
+  c.max_hull_vertices = 64;
+  return c;
+}
+
+struct Rig {
+  explicit Rig(std::size_t camera, int level = 5)
+      : world(sim::load_scenario(test::demo_scenario())), cam(world, camera) {
+    PipelineSettings s;
+    s.level = level;
+    pipe =
+        std::make_unique<CameraPipeline>(world.cameras()[camera], world.robot_model(),
+                                         world.scenario().monitored_volume, capacity_for(cam), s);
+    const sim::Scene empty;
+    for (int k = 0; !pipe->learning_done(); ++k) {
+      cam.render(empty, world.scenario().seed,
+                 test::kTrainingFrameBase + static_cast<std::uint64_t>(k), k / cam.fps());
+      if (cam.depth()) {
+        pipe->learn(cam.depth_frame());
+      } else {
+        pipe->learn(cam.bayer_frame());
+      }
+    }
+    pipe->finish_learning();
+  }
+
+  // Renders frame k at t = k / fps and processes it with the true robot state.
+  const FrameResult& step(std::uint64_t k) {
+    const double t = static_cast<double>(k) / cam.fps();
+    world.set_time(t);
+    cam.render(world.scene(), world.scenario().seed, k, t);
+    joints.sequence = static_cast<std::uint32_t>(k);
+    joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
+    joints.dof = world.robot_model().dof;
+    const auto q = world.joint_state();
+    std::copy(q.begin(), q.end(), joints.q.begin());
+    FrameMeta meta;
+    meta.frame_number = static_cast<std::uint32_t>(k);
+    meta.capture_ns = joints.measured_ns;
+    return cam.depth() ? pipe->process(cam.depth_frame(), meta, &joints)
+                       : pipe->process(cam.bayer_frame(), meta, &joints);
+  }
+
+  sim::World world;
+  SimCamera cam;
+  std::unique_ptr<CameraPipeline> pipe;
+  RobotJoints joints;
+};
+
+wire::Limits limits_for(const SimCamera& cam) {
+  wire::Limits l;
+  l.max_width = static_cast<std::uint16_t>(cam.width());
+  l.max_height = static_cast<std::uint16_t>(cam.height());
+  l.max_objects = 200;
+  l.max_points_per_object = 2 * 640 * 480;
+  l.max_total_points = 2 * 640 * 480;
+  return l;
+}
+
+// The level-5 distance is a lower bound of the true distance in every frame (principle 1: what
+// the camera cannot see counts as occupied).
+TEST(CameraPipeline, Level5DistanceNeverExceedsTruthOnTheDemo) {
+  for (std::size_t c = 0; c < 4; ++c) {
+    Rig rig(c, 5);
+    const double fps = rig.cam.fps();
+    int finite = 0;
+    double max_ratio = 0.0;
+    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(20 * fps); k += (c < 2 ? 10 : 30)) {
+      const FrameResult& r = rig.step(k);
+      ASSERT_TRUE(r.ok);
+      ASSERT_EQ(r.level, 5);
+      const double truth = rig.world.truth().min_distance_m;
+      const double d = r.distance.distance;
+      ASSERT_LE(d, truth + 1e-6) << "camera " << c << " frame " << k << " t "
+                                 << static_cast<double>(k) / fps;
+      if (std::isfinite(d)) {
+        ++finite;
+        if (truth > 0) max_ratio = std::max(max_ratio, d / truth);
+      }
+    }
+    EXPECT_GT(finite, 0) << "camera " << c;
+    std::printf("camera %zu: level-5 distance / true distance at most %.3f\n", c, max_ratio);
+  }
+}
+
+TEST(CameraPipeline, EveryLevelEncodesAndDecodesToItsResult) {
+  for (std::size_t c : {std::size_t{0}, std::size_t{2}}) {
+    Rig rig(c, 0);
+    LevelEncoder enc(rig.cam.width(), rig.cam.height());
+    std::vector<std::byte> out(max_payload(rig.world.cameras()[c].type, rig.cam.width(),
+                                           rig.cam.height(), capacity_for(rig.cam)));
+    const wire::Limits limits = limits_for(rig.cam);
+    for (int level = 0; level <= 5; ++level) {
+      PipelineSettings s = rig.pipe->settings();
+      s.level = level;
+      ASSERT_TRUE(rig.pipe->configure(s));
+      const FrameResult& r = rig.step(110);
+      ASSERT_TRUE(r.ok);
+      ASSERT_EQ(r.level, level);
+      const auto e = rig.cam.depth()
+                         ? enc.encode(r, rig.cam.depth_frame(), out)
+                         : enc.encode(r, rig.cam.bayer_frame(), wire::BayerPattern::kRggb, out);
+      ASSERT_TRUE(e.ok()) << "camera " << c << " level " << level;
+      EXPECT_EQ(static_cast<int>(e.value.type), level);
+      const std::span<const std::byte> payload(out.data(), e.value.size);
+      EXPECT_EQ(wire::validate_payload(e.value.type, payload, limits), wire::Error::kOk);
+      EXPECT_LE(e.value.size, max_level_payload(rig.world.cameras()[c].type, rig.cam.width(),
+                                                rig.cam.height(), capacity_for(rig.cam), level));
+      if (level == 2) {
+        wire::ObjectPixelsInfo info;
+        std::vector<wire::ObjectEntry> objects(200);
+        std::vector<wire::PixelSample> pixels(r.pixels.size());
+        ASSERT_EQ(wire::decode_object_pixels(payload, limits, info, objects, pixels),
+                  wire::Error::kOk);
+        EXPECT_EQ(info.object_count, r.objects.size());
+        EXPECT_TRUE(std::equal(r.pixels.begin(), r.pixels.end(), pixels.begin()));
+        EXPECT_GT(r.objects.size(), 0u);
+      }
+      if (level == 4) {
+        wire::ObjectPointsInfo info;
+        std::vector<wire::ObjectEntry> objects(200);
+        std::vector<wire::Point3f> v(r.hull_vertices.size());
+        ASSERT_EQ(wire::decode_hull_vertices(payload, limits, info, objects, v), wire::Error::kOk);
+        EXPECT_TRUE(std::equal(r.hull_vertices.begin(), r.hull_vertices.end(), v.begin()));
+        EXPECT_EQ(r.hulls.size(), r.objects.size());
+      }
+      if (level == 5) {
+        wire::MinimumDistance d;
+        ASSERT_EQ(wire::decode_minimum_distance(payload, d), wire::Error::kOk);
+        EXPECT_EQ(d, r.distance);
+      }
+    }
+  }
+}
+
+TEST(CameraPipeline, NoHeapPerFrameAtAnyLevel) {
+  for (std::size_t c : {std::size_t{0}, std::size_t{3}}) {
+    Rig rig(c, 0);
+    for (int level = 0; level <= 5; ++level) {
+      PipelineSettings s = rig.pipe->settings();
+      s.level = level;
+      s.depth_k_sigma = 3.0f + static_cast<float>(level) * 0.1f;
+      const vigil::test::AllocationScope scope;
+      ASSERT_TRUE(rig.pipe->configure(s));
+      for (std::uint64_t k = 100; k < 106; ++k)
+        ASSERT_TRUE(rig.step(k).ok);
+      EXPECT_EQ(scope.count(), 0) << "camera " << c << " level " << level;
+    }
+  }
+}
+
+TEST(CameraPipeline, StaleOrMissingRobotStateReportsZero) {
+  Rig rig(1, 5);
+  rig.step(50);
+  FrameMeta meta;
+  meta.capture_ns = 5'000'000'000;
+  const FrameResult& none = rig.pipe->process(rig.cam.depth_frame(), meta, nullptr);
+  EXPECT_EQ(none.distance.distance, 0.0f);
+  EXPECT_NE(none.info.flags & wire::frame_flag::kRobotStateStale, 0);
+  RobotJoints old = rig.joints;
+  old.measured_ns = 1'000'000'000;  // 4 s before capture
+  const FrameResult& stale = rig.pipe->process(rig.cam.depth_frame(), meta, &old);
+  EXPECT_EQ(stale.distance.distance, 0.0f);
+  EXPECT_EQ(rig.pipe->counters().stale_robot_frames, 2u);
+}
+
+TEST(CameraPipeline, CorruptFrameIsAllUnseen) {
+  Rig rig(0, 5);
+  rig.step(10);
+  FrameMeta meta;
+  meta.capture_ns = rig.joints.measured_ns;
+  meta.corrupt = true;
+  const FrameResult& r = rig.pipe->process(rig.cam.depth_frame(), meta, &rig.joints);
+  ASSERT_TRUE(r.ok);
+  EXPECT_NE(r.info.flags & wire::frame_flag::kDegraded, 0);
+  // The whole image is unseen: the robot is inside this camera's view, so the distance is 0.
+  EXPECT_EQ(r.distance.distance, 0.0f);
+  EXPECT_EQ(rig.pipe->counters().corrupt_frames, 1u);
+}
+
+TEST(CameraPipeline, RejectsBadSettingsAndConstruction) {
+  Rig rig(0, 3);
+  PipelineSettings s = rig.pipe->settings();
+  s.level = 6;
+  EXPECT_FALSE(rig.pipe->configure(s));
+  s.level = 2;
+  s.depth_k_sigma = -1.0f;
+  EXPECT_FALSE(rig.pipe->configure(s));
+  EXPECT_EQ(rig.pipe->settings().level, 3);
+  PipelineCapacity bad;
+  bad.max_hull_vertices = 3;
+  EXPECT_THROW(CameraPipeline(rig.world.cameras()[0], rig.world.robot_model(),
+                              rig.world.scenario().monitored_volume, bad, PipelineSettings{}),
+               std::invalid_argument);
+  EXPECT_THROW(CameraPipeline(rig.world.cameras()[0], rig.world.robot_model(), geo::Aabb{},
+                              PipelineCapacity{}, PipelineSettings{}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vigil::pipeline
