@@ -9,14 +9,18 @@ host_pkgs=(
   libeigen3-dev libccd-dev libfcl-dev libqhull-dev libopencv-dev
   liburdfdom-dev liburdfdom-headers-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libdc1394-dev
   python3 python3-numpy python3-opencv
 )
 # aarch64 cross build of shared/ and hal/ with their unit tests under qemu-aarch64.
 # libyaml-cpp-dev:arm64 conflicts with the host one; its headers are arch-independent, so the
 # cross build uses the host headers with the arm64 runtime library (see toolchain/aarch64-linux-gnu.cmake).
+# libdc1394-dev is Multi-Arch: same and co-installs with the host one (hal/iidc is built for
+# aarch64 whenever pkg-config finds it).
 cross_pkgs=(
   g++-aarch64-linux-gnu qemu-user
   libccd-dev:arm64 libyaml-cpp0.7:arm64 liburdfdom-dev:arm64 libgtest-dev:arm64
+  libdc1394-dev:arm64
 )
 
 want=("${host_pkgs[@]}")

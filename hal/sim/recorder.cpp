@@ -190,8 +190,9 @@ void write_sidecar_header(std::FILE* f, const std::filesystem::path& p, const Re
   const cam::Intrinsics& k = c.model.intrinsics;
   const bool pmd = c.model.type == cam::SensorType::kPmd;
   print(f, p, "# Vigil simulated camera recording; layout and formats: hal/sim/RECORDING.md\n");
-  print(f, p, "format_version: 1\nid: %s\ntype: %s\nlevel: %d\n", c.id.c_str(),
-        pmd ? "pmd" : "colour", c.level);
+  print(f, p, "format_version: 1\nid: %s\n", c.id.c_str());
+  if (c.node_id != 0) print(f, p, "node_id: %u\n", static_cast<unsigned>(c.node_id));
+  print(f, p, "type: %s\nlevel: %d\n", pmd ? "pmd" : "colour", c.level);
   print(f, p, "width: %d\nheight: %d\nfps: %s\n", k.width, k.height, num(c.model.fps).c_str());
   print(f, p, "intrinsics: {fx: %s, fy: %s, cx: %s, cy: %s}\n", num(k.fx).c_str(),
         num(k.fy).c_str(), num(k.cx).c_str(), num(k.cy).c_str());
@@ -211,6 +212,20 @@ void write_sidecar_header(std::FILE* f, const std::filesystem::path& p, const Re
   print(f, p, "near_m: %s\nfar_m: %s\n", num(c.model.near_m).c_str(), num(c.model.far_m).c_str());
   print(f, p, "units: {length: m, time: s, angle: rad}\n");
   if (!pmd) print(f, p, "bayer_pattern: RGGB\n");
+  if (o.workcell) {
+    const geo::Aabb& v = o.workcell->monitored_volume;
+    print(f, p, "workcell:  # what the camera's pipeline needs of the cell\n");
+    print(f, p, "  monitored_volume: {min: [%s, %s, %s], max: [%s, %s, %s]}\n",
+          num(v.min.x()).c_str(), num(v.min.y()).c_str(), num(v.min.z()).c_str(),
+          num(v.max.x()).c_str(), num(v.max.y()).c_str(), num(v.max.z()).c_str());
+    print(f, p, "  robot_urdf: %s\n", yaml_quote(o.workcell->robot_urdf.string()).c_str());
+    print(f, p, "  robot_base:  # URDF root link -> world, row-major 4x4\n");
+    const Eigen::Matrix4d b = o.workcell->robot_base.matrix();
+    for (int r = 0; r < 4; ++r) {
+      print(f, p, "    - [%s, %s, %s, %s]\n", num(b(r, 0)).c_str(), num(b(r, 1)).c_str(),
+            num(b(r, 2)).c_str(), num(b(r, 3)).c_str());
+    }
+  }
   print(f, p, "files:  # per-frame file kinds; names in frames[].files\n");
   if (pmd) {
     print(f, p,

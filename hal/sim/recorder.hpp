@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -45,6 +46,15 @@ struct RecordedCamera {
   std::string id;  // folder name (scenario ids are restricted to [A-Za-z0-9_-])
   cam::CameraModel model;
   int level = 0;
+  std::uint16_t node_id = 0;  // id on the camera network, written when nonzero
+};
+
+// The cell the cameras watch, written into every sidecar so that a recording's camera.yaml
+// describes the camera completely to vigil-cam (shared/camera/camera_file.hpp).
+struct RecordedWorkcell {
+  geo::Aabb monitored_volume;
+  std::filesystem::path robot_urdf;
+  geo::Pose robot_base = geo::Pose::Identity();
 };
 
 struct RecorderOptions {
@@ -52,6 +62,7 @@ struct RecorderOptions {
   std::string scenario;                 // source file, for recording.yaml
   std::uint64_t seed = 0;               // scenario seed, for recording.yaml
   std::vector<std::string> object_ids;  // truth id 3 + k names object_ids[k]
+  std::optional<RecordedWorkcell> workcell;
 };
 
 class Recorder {

@@ -194,13 +194,15 @@ int run(const Options& opt, sim::Scenario scenario) {
   if (opt.record) {
     std::vector<sim::RecordedCamera> rc;
     for (std::size_t i = 0; i < cams.size(); ++i)
-      rc.push_back({sc.cameras[i].id, models[i], sc.cameras[i].level});
+      rc.push_back(
+          {sc.cameras[i].id, models[i], sc.cameras[i].level, static_cast<std::uint16_t>(i + 1)});
     sim::RecorderOptions ro;
     ro.truth = opt.record_truth;
     ro.scenario = opt.scenario;
     ro.seed = sc.seed;
     for (const auto& o : sc.objects)
       ro.object_ids.push_back(o.id);
+    ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world};
     recorder = std::make_unique<sim::Recorder>(*opt.record, std::move(rc), std::move(ro));
   }
 

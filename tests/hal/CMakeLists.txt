@@ -1,1 +1,6 @@
 add_subdirectory(sim)
+add_subdirectory(udp)
+add_subdirectory(iidc)
+add_subdirectory(posix)
+add_subdirectory(board)
+add_subdirectory(replay)

@@ -1,4 +1,4 @@
-vigil_module_tests(sim DEPS vigil_sim ORACLE_DEPS ${OpenCV_LIBS})
+vigil_module_tests(sim DEPS vigil_sim vigil_hal_simsource ORACLE_DEPS ${OpenCV_LIBS})
 
 # Black-box tests of the vigil-sim executable: exit codes and messages as a script sees them.
 set(run ${PROJECT_SOURCE_DIR}/tests/support/expect_run.sh)

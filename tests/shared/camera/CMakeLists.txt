@@ -1,1 +1,1 @@
-vigil_module_tests(camera DEPS vigil_camera ORACLE_DEPS ${OpenCV_LIBS})
+vigil_module_tests(camera DEPS vigil_camera vigil_camera_file ORACLE_DEPS ${OpenCV_LIBS})

@@ -1,0 +1,25 @@
+# Unit tests of the IIDC backend against a fake device (no camera on this machine).
+if(TARGET vigil_hal_iidc)
+  vigil_module_tests(hal_iidc DEPS vigil_hal_iidc)
+endif()
+
+# Black-box tests of vigil-iidc-probe on a machine without a camera: arguments and
+# configuration are checked before the bus is touched; without a camera it fails clearly.
+if(TARGET vigil-iidc-probe)
+  set(run ${PROJECT_SOURCE_DIR}/tests/support/expect_run.sh)
+  set(probe $<TARGET_FILE:vigil-iidc-probe>)
+  set(cfg ${CMAKE_CURRENT_SOURCE_DIR}/camera_files)
+  function(probe_cli name code regex)
+    add_test(NAME iidc_probe_${name} COMMAND ${run} ${code} "${regex}" -- ${probe} ${ARGN})
+    set_tests_properties(iidc_probe_${name} PROPERTIES LABELS "cli;iidc" TIMEOUT 60)
+  endfunction()
+  probe_cli(help 0 "usage: vigil-iidc-probe" --help)
+  probe_cli(unknown_flag 2 "unknown argument '--bogus'" --bogus)
+  probe_cli(bad_frames 2 "--frames: expected a number >= 1, got '0'" --frames 0)
+  probe_cli(bad_size 2 "--size: expected WxH" --size 640)
+  probe_cli(bad_guid 2 "arguments:1: iidc.guid: expected a 64-bit GUID" --guid 42)
+  probe_cli(bad_mode 2 "arguments:1: iidc.mode: unknown mode '640x480_bayer'" --mode 640x480_bayer)
+  probe_cli(missing_config 2 "no_such\\.yaml" --config ${cfg}/no_such.yaml)
+  probe_cli(bad_config_key 2 "bad_key\\.yaml:[0-9]+: iidc\\.fsp" --config ${cfg}/bad_key.yaml)
+  probe_cli(no_camera 1 "no IIDC camera on the bus|dc1394_new failed" --config ${cfg}/good.yaml)
+endif()

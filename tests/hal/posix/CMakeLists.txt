@@ -1,0 +1,1 @@
+vigil_module_tests(posix DEPS vigil_hal_posix)

@@ -1,0 +1,1 @@
+vigil_module_tests(hal_udp DEPS vigil_hal_udp)
