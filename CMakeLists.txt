@@ -29,6 +29,7 @@ endif()
 # access; the simulated workcell), firmware/ (camera app), gateway/ (master).
 add_subdirectory(shared)
 add_subdirectory(hal)
+add_subdirectory(firmware)
 
 if(VIGIL_BUILD_TESTS)
   add_subdirectory(tests)

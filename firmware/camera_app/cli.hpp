@@ -1,0 +1,30 @@
+#pragma once
+// vigil-cam's command line:
+//   vigil-cam --board FILE (--camera FILE | --scenario FILE --camera-id ID) --gateway HOST:PORT
+//             [--level L] [--frames N] [--no-pacing] [--node-id N] [--gateway-id N]
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vigil::firmware {
+
+struct CliOptions {
+  std::string board;
+  std::string camera_file;  // --camera
+  std::string scenario;     // --scenario
+  std::string camera_id;    // --camera-id (with --scenario)
+  std::string gateway;      // HOST:PORT
+  std::optional<int> level;
+  std::optional<std::uint64_t> frames;
+  bool pacing = true;
+  std::optional<std::uint16_t> node_id;  // this camera's id on the network (default: see README)
+  std::uint16_t gateway_id = 0;
+  bool help = false;
+};
+
+// Throws std::invalid_argument with a message naming the offending option.
+CliOptions parse_cli(const std::vector<std::string>& args);
+const char* usage();
+
+}  // namespace vigil::firmware

@@ -1,0 +1,110 @@
+#include "firmware/camera_app/control_link.hpp"
+
+#include <array>
+#include <span>
+
+namespace vigil::firmware {
+
+namespace {
+
+wire::EndpointConfig endpoint_config(std::uint16_t own_id, std::uint16_t gateway_id,
+                                     std::size_t max_datagram, int dof) {
+  wire::EndpointConfig c;
+  c.own_id = own_id;
+  c.expected_source = gateway_id;
+  c.allowed_types = wire::type_bit(wire::PayloadType::kRobotState) |
+                    wire::type_bit(wire::PayloadType::kConfiguration) |
+                    wire::type_bit(wire::PayloadType::kTimeReference);
+  c.max_datagram = max_datagram;
+  // Delay bounds stay off here: they need the time base that the time reference brings. The
+  // age that matters, the robot state's, is checked by the pipeline against capture time.
+  c.reassembly_timeout_ns = 100'000'000;
+  c.limits.max_joints = static_cast<std::uint32_t>(dof);
+  return c;
+}
+
+}  // namespace
+
+ControlLink::ControlLink(std::uint16_t own_id, std::uint16_t gateway_id, std::size_t max_datagram,
+                         int dof)
+    : endpoint_(std::make_unique<wire::FixedEndpoint<kMaxMessage, kMaxFragments>>(
+          endpoint_config(own_id, gateway_id, max_datagram, dof))),
+      datagram_(std::make_unique<std::byte[]>(max_datagram)),
+      max_datagram_(max_datagram),
+      dof_(dof) {}
+
+ControlLink::~ControlLink() = default;
+
+const wire::LinkStats& ControlLink::wire_stats() const {
+  return endpoint_->stats();
+}
+
+void ControlLink::poll(hal::DatagramLink& link, std::uint64_t local_now_ns) {
+  const std::span<std::byte> buffer(datagram_.get(), max_datagram_);
+  // Bounded: at most this many datagrams per cycle, so a flood cannot stall the pipeline.
+  for (int i = 0; i < 256; ++i) {
+    const hal::LinkResult r = link.receive(buffer);
+    if (r.status == hal::LinkStatus::kWouldBlock || r.status == hal::LinkStatus::kRefused) break;
+    if (r.status != hal::LinkStatus::kOk) continue;  // counted by the link
+    handle(endpoint_->receive(buffer.first(r.size), to_system_time(local_now_ns)), local_now_ns);
+  }
+  endpoint_->poll(to_system_time(local_now_ns));
+}
+
+void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {
+  if (!r.message) return;
+  wire::Limits limits;
+  limits.max_joints = static_cast<std::uint32_t>(dof_);
+  switch (r.header.type) {
+    case wire::PayloadType::kRobotState: {
+      wire::RobotStateInfo info;
+      std::array<double, robot::kMaxJoints> q{};
+      if (wire::decode_robot_state(r.payload, limits, info,
+                                   std::span<double>(q.data(), static_cast<std::size_t>(dof_))) !=
+          wire::Error::kOk) {
+        ++counters_.decode_errors;
+        return;
+      }
+      if (info.joint_count != static_cast<std::uint32_t>(dof_)) {
+        ++counters_.bad_joint_count;
+        return;
+      }
+      robot_.sequence = info.sequence;
+      robot_.measured_ns = info.measured_ns;
+      robot_.dof = dof_;
+      robot_.q = q;
+      robot_local_ns_ = local_now_ns;
+      ++counters_.robot_states;
+      return;
+    }
+    case wire::PayloadType::kConfiguration: {
+      wire::Configuration c;
+      if (wire::decode_configuration(r.payload, c) != wire::Error::kOk) {
+        ++counters_.decode_errors;
+        return;
+      }
+      config_ = c;
+      config_pending_ = true;
+      ++counters_.configurations;
+      return;
+    }
+    case wire::PayloadType::kTimeReference: {
+      wire::TimeReference t;
+      if (wire::decode_time_reference(r.payload, t) != wire::Error::kOk) {
+        ++counters_.decode_errors;
+        return;
+      }
+      // Transit time on the camera network is neglected (loopback / one switch: well below the
+      // reference's stated uncertainty); the offset maps the local clock onto the gateway's.
+      offset_ns_ =
+          static_cast<std::int64_t>(t.reference_ns) - static_cast<std::int64_t>(local_now_ns);
+      synchronised_ = true;
+      ++counters_.time_references;
+      return;
+    }
+    default:
+      return;  // not allowed by the endpoint: cannot happen
+  }
+}
+
+}  // namespace vigil::firmware

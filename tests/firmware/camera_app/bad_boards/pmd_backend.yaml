@@ -1,0 +1,9 @@
+# A board for a PMD camera through the vendor SDK: not available in this build.
+format_version: 1
+name: pmd-board
+backend: pmd
+ring_buffers: 4
+cpu_affinity: []
+max_datagram: 1472
+capacities:
+  pmd: {max_objects: 32, max_unseen_objects: 64, max_pixels_per_object: 19200, max_hull_vertices: 64}

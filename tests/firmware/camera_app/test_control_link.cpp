@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "fake_link.hpp"
+#include "firmware/camera_app/control_link.hpp"
+#include "firmware_test_util.hpp"
+
+namespace vigil::firmware {
+namespace {
+
+using test::FakeLink;
+using test::gateway_datagrams;
+
+constexpr std::uint16_t kCamera = 3;
+constexpr std::uint16_t kGateway = 0;
+
+void queue(FakeLink& link, const std::vector<test::Bytes>& datagrams) {
+  for (const auto& d : datagrams)
+    link.inbox.push_back(d);
+}
+
+std::vector<test::Bytes> robot_state(wire::Sender& s, std::uint32_t seq, double q0,
+                                     std::size_t joints = 6) {
+  return gateway_datagrams(s, wire::PayloadType::kRobotState, kCamera, 1000,
+                           [&](std::span<std::byte> out) {
+                             std::vector<double> q(joints, 0.25);
+                             q[0] = q0;
+                             return wire::encode_robot_state({5000, seq, 0}, q, out);
+                           });
+}
+
+TEST(ControlLink, TakesRobotStateConfigurationAndTime) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  wire::Sender gw(kGateway, 77);
+  queue(link, robot_state(gw, 11, 1.5));
+  wire::Configuration c;
+  c.config_id = 9;
+  c.level = 2;
+  queue(link, gateway_datagrams(
+                  gw, wire::PayloadType::kConfiguration, kCamera, 1000,
+                  [&](std::span<std::byte> out) { return wire::encode_configuration(c, out); }));
+  queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, 1000,
+                                [&](std::span<std::byte> out) {
+                                  return wire::encode_time_reference({2'000'000, 1, 100}, out);
+                                }));
+  EXPECT_FALSE(control.synchronised());
+  control.poll(link, 500'000);
+  ASSERT_TRUE(control.has_robot());
+  EXPECT_EQ(control.robot().sequence, 11u);
+  EXPECT_EQ(control.robot().measured_ns, 5000u);
+  EXPECT_EQ(control.robot().dof, 6);
+  EXPECT_DOUBLE_EQ(control.robot().q[0], 1.5);
+  EXPECT_DOUBLE_EQ(control.robot().q[5], 0.25);
+  ASSERT_TRUE(control.configuration_pending());
+  EXPECT_EQ(control.take_configuration(), c);
+  EXPECT_FALSE(control.configuration_pending());
+  ASSERT_TRUE(control.synchronised());
+  EXPECT_EQ(control.to_system_time(500'000), 2'000'000u);
+  EXPECT_EQ(control.to_local_time(2'000'010), 500'010u);
+  EXPECT_EQ(control.wire_faults(), 0u);
+}
+
+TEST(ControlLink, RejectsMasqueradeCorruptionRepetitionAndWrongJointCount) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  wire::Sender impostor(42, 5);  // not the gateway
+  queue(link, robot_state(impostor, 1, 9.0));
+  wire::Sender gw(kGateway, 77);
+  auto good = robot_state(gw, 1, 0.5);
+  auto corrupt = good;
+  corrupt[0][40] ^= std::byte{0x01};
+  queue(link, corrupt);
+  queue(link, good);
+  queue(link, good);                        // repetition
+  queue(link, robot_state(gw, 2, 0.7, 5));  // 5 joints for a 6-joint robot
+  control.poll(link, 1000);
+  ASSERT_TRUE(control.has_robot());
+  EXPECT_DOUBLE_EQ(control.robot().q[0], 0.5);
+  EXPECT_EQ(control.robot().sequence, 1u);
+  const auto& st = control.wire_stats();
+  EXPECT_EQ(st.masquerades, 1u);
+  EXPECT_EQ(st.corrupted, 1u);
+  EXPECT_EQ(st.repetitions, 1u);
+  // Too many joints for the receiver's capacity is rejected by the wire layer (oversize); fewer
+  // passes the wire and is refused by the camera.
+  EXPECT_EQ(control.counters().bad_joint_count + st.oversize + st.malformed, 1u);
+  EXPECT_GE(control.wire_faults(), 3u);
+}
+
+TEST(ControlLink, GarbageNeverCrashes) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  std::uint32_t x = 12345;
+  for (int i = 0; i < 500; ++i) {
+    test::Bytes d(static_cast<std::size_t>(i % 200));
+    for (auto& b : d) {
+      x = x * 1664525u + 1013904223u;
+      b = static_cast<std::byte>(x >> 24);
+    }
+    link.inbox.push_back(d);
+  }
+  for (int i = 0; i < 3; ++i)
+    control.poll(link, 1000);
+  EXPECT_FALSE(control.has_robot());
+  EXPECT_EQ(control.wire_stats().datagrams, 500u);
+  EXPECT_EQ(control.wire_faults(), 500u);
+}
+
+}  // namespace
+}  // namespace vigil::firmware
