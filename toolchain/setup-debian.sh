@@ -15,12 +15,12 @@ host_pkgs=(
 # aarch64 cross build of shared/ and hal/ with their unit tests under qemu-aarch64.
 # libyaml-cpp-dev:arm64 conflicts with the host one; its headers are arch-independent, so the
 # cross build uses the host headers with the arm64 runtime library (see toolchain/aarch64-linux-gnu.cmake).
-# libdc1394-dev is Multi-Arch: same and co-installs with the host one (hal/iidc is built for
-# aarch64 whenever pkg-config finds it).
+# hal/iidc is built for aarch64 whenever pkg-config finds libdc1394-dev:arm64; it is not
+# installed here because on Debian 12 it pulls an upgrade of the host's systemd (libudev1 must
+# match across architectures), which a CI set-up should not do. A board image installs it.
 cross_pkgs=(
   g++-aarch64-linux-gnu qemu-user
   libccd-dev:arm64 libyaml-cpp0.7:arm64 liburdfdom-dev:arm64 libgtest-dev:arm64
-  libdc1394-dev:arm64
 )
 
 want=("${host_pkgs[@]}")
