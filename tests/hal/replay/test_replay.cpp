@@ -11,12 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -115,12 +115,37 @@ void spit(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-// Removes a file kind from a sidecar: its line in `files` and its entry in every frame.
+// Removes a file kind from a sidecar: its line in `files` and its entry in every frame. (Plain
+// string search: std::regex trips GCC 12's -Wmaybe-uninitialized in the sanitizer build.)
 void drop_kind(const fs::path& yaml, const std::string& kind) {
   std::string s = slurp(yaml);
-  s = std::regex_replace(s, std::regex("\n  " + kind + ": \\{[^\n]*"), "");
-  s = std::regex_replace(s, std::regex(", " + kind + ": [A-Za-z0-9_.]+"), "");
-  s = std::regex_replace(s, std::regex("\\{" + kind + ": [A-Za-z0-9_.]+, "), "{");
+  const auto is_token = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '.';
+  };
+  // Erases every occurrence of `lead` followed by a token (or, with to_eol, the rest of the line),
+  // keeping `keep` characters of lead.
+  const auto erase_all = [&](const std::string& lead, std::size_t keep, bool to_eol) {
+    for (std::size_t at = s.find(lead); at != std::string::npos; at = s.find(lead, at + keep)) {
+      std::size_t end = at + lead.size();
+      if (to_eol) {
+        end = std::min(s.find('\n', end), s.size());
+      } else {
+        while (end < s.size() && is_token(s[end]))
+          ++end;
+      }
+      s.erase(at + keep, end - at - keep);
+    }
+  };
+  erase_all("\n  " + kind + ": {", 0, true);
+  erase_all(", " + kind + ": ", 0, false);
+  // "{kind: token, " -> "{": the entry and its separator.
+  for (std::size_t at = s.find("{" + kind + ": "); at != std::string::npos;
+       at = s.find("{" + kind + ": ", at + 1)) {
+    std::size_t end = at + kind.size() + 3;
+    while (end < s.size() && is_token(s[end]))
+      ++end;
+    if (s.compare(end, 2, ", ") == 0) s.erase(at + 1, end + 2 - at - 1);
+  }
   spit(yaml, s);
 }
 
