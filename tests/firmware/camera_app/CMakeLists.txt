@@ -42,11 +42,14 @@ cam_cli(standalone_colour_level4 0 "\\(node 3, sim backend, level 4\\): 5 frames
         --board ${board} --scenario ${demo} --camera-id col1 ${gw} --frames 5 --no-pacing
         --level 4)
 
-# The issue's memory target: peak memory of vigil-cam for a PMD camera <= 32 MiB.
-add_test(NAME cam_peak_memory_pmd
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_peak_memory.sh 32 ${cam} --board ${board}
-                 --scenario ${demo} --camera-id pmd1 ${gw} --frames 30 --no-pacing)
-set_tests_properties(cam_peak_memory_pmd PROPERTIES LABELS "cli;firmware" TIMEOUT 600)
+# The issue's memory target: peak memory of vigil-cam for a PMD camera <= 32 MiB (not under the
+# sanitizers, whose shadow memory and quarantine are not the product's).
+if(NOT VIGIL_SANITIZE)
+  add_test(NAME cam_peak_memory_pmd
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_peak_memory.sh 32 ${cam} --board ${board}
+                   --scenario ${demo} --camera-id pmd1 ${gw} --frames 30 --no-pacing)
+  set_tests_properties(cam_peak_memory_pmd PROPERTIES LABELS "cli;firmware" TIMEOUT 600)
+endif()
 
 # An independent gateway (Python, from PROTOCOL.md) changes the level at run time.
 find_program(VIGIL_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -27,7 +27,7 @@ class FakeLink : public hal::DatagramLink {
     const auto d = inbox.front();
     inbox.pop_front();
     if (d.size() > buffer.size()) return {hal::LinkStatus::kTooLarge, 0};
-    std::memcpy(buffer.data(), d.data(), d.size());
+    if (!d.empty()) std::memcpy(buffer.data(), d.data(), d.size());
     ++stats_.received;
     return {hal::LinkStatus::kOk, d.size()};
   }

@@ -126,7 +126,8 @@ TEST(FrameFiles, NpyAsTheRecorderWritesIt) {
     for (int b = 0; b < 4; ++b)
       s += static_cast<char>((u >> (8 * b)) & 0xFF);
   }
-  const Parsed p = npy(bytes(s), 3, 4);
+  const auto file = bytes(s);  // outlives p: p.samples points into it
+  const Parsed p = npy(file, 3, 4);
   ASSERT_TRUE(p.ok) << p.error;
   EXPECT_EQ(load_f32_le(p.samples, 11), 2.75f);
 }
