@@ -36,18 +36,7 @@ std::string fmt(double v) {
 }
 
 std::string parse_id(const YamlNode& n) {
-  const std::string id = n.as_string();
-  bool ok =
-      !id.empty() && id.size() <= kMaxIdLength && std::isalnum(static_cast<unsigned char>(id[0]));
-  for (const char c : id) {
-    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
-  }
-  // Ids name folders of a recording and appear in log lines: keep them plain.
-  if (!ok) {
-    n.fail("'" + id + "' is not a valid id (1.." + std::to_string(kMaxIdLength) +
-           " characters A-Z a-z 0-9 _ -, starting with a letter or digit)");
-  }
-  return id;
+  return config::parse_plain_id(n, kMaxIdLength, "id");
 }
 
 Material parse_material(const YamlNode& n, Material m) {

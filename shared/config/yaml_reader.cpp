@@ -1,6 +1,7 @@
 #include "shared/config/yaml_reader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -97,6 +98,21 @@ std::string Range::describe() const {
   if (has_lo) return (min_open ? "> " : ">= ") + format_number(min);
   if (has_hi) return (max_open ? "< " : "<= ") + format_number(max);
   return "a finite number";
+}
+
+std::string parse_plain_id(const YamlNode& n, std::size_t max_length, std::string_view what) {
+  const std::string id = n.as_string();
+  bool ok =
+      !id.empty() && id.size() <= max_length && std::isalnum(static_cast<unsigned char>(id[0]));
+  for (const char c : id) {
+    ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  }
+  if (!ok) {
+    n.fail("'" + id + "' is not a valid " + std::string(what) + " (1.." +
+           std::to_string(max_length) +
+           " characters A-Z a-z 0-9 _ -, starting with a letter or digit)");
+  }
+  return id;
 }
 
 std::string format_number(double v) {

@@ -136,6 +136,11 @@ class YamlNode {
   int line_ = 0;
 };
 
+// A plain identifier (camera ids, object ids: they name folders of a recording and appear in log
+// lines): 1..max_length characters of A-Z a-z 0-9 _ -, starting with a letter or digit. Throws
+// config::Error at n otherwise, calling it `what` ("id", "camera id").
+std::string parse_plain_id(const YamlNode& n, std::size_t max_length, std::string_view what);
+
 template <class E>
 E YamlNode::as_enum(std::initializer_list<std::pair<std::string_view, E>> choices) const {
   std::vector<std::string_view> names;
