@@ -10,7 +10,8 @@ host_pkgs=(
   liburdfdom-dev liburdfdom-headers-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libdc1394-dev
-  python3 python3-numpy python3-opencv
+  libspdlog-dev
+  python3 python3-numpy python3-opencv python3-can
 )
 # aarch64 cross build of shared/ and hal/ with their unit tests under qemu-aarch64.
 # libyaml-cpp-dev:arm64 conflicts with the host one; its headers are arch-independent, so the

@@ -1,0 +1,1 @@
+vigil_module_tests(gateway_ssm DEPS vigil_gateway_ssm)
