@@ -14,16 +14,12 @@
 #include <cstdio>
 #include <cstring>
 
+#include "hal/udp/sockaddr.hpp"
+
 namespace vigil::hal {
 namespace {
 
-sockaddr_in to_sockaddr(const UdpEndpoint& e) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(e.port);
-  std::memcpy(&a.sin_addr.s_addr, e.address.data(), 4);
-  return a;
-}
+using detail::to_sockaddr;
 
 std::string errno_text(int err) {
   char buf[128];

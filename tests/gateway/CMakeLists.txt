@@ -1,4 +1,4 @@
-foreach(part completion fusion ssm service)
+foreach(part ${VIGIL_GATEWAY_PARTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
