@@ -62,3 +62,15 @@ function(vigil_module_tests module)
     endforeach()
   endif()
 endfunction()
+
+# vigil_optional_subdirectory(dir): add a capability folder when it has a CMakeLists.txt, unless
+# its path (relative to the repository, without a leading tests/) is in VIGIL_SKIP_PARTS, which
+# lets a developer build without a part that is being rewritten.
+set(VIGIL_SKIP_PARTS "" CACHE STRING "folders to leave out of the build, e.g. hal/can;gateway/fusion")
+function(vigil_optional_subdirectory dir)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+  string(REGEX REPLACE "^tests/" "" rel "${rel}")
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT rel IN_LIST VIGIL_SKIP_PARTS)
+    add_subdirectory(${dir})
+  endif()
+endfunction()

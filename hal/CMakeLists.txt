@@ -9,6 +9,4 @@ add_subdirectory(posix)
 add_subdirectory(board)
 add_subdirectory(replay)
 # can/: the robot-controller link (SocketCAN raw, SLCAN over a serial tty, candump log).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/can/CMakeLists.txt)
-  add_subdirectory(can)
-endif()
+vigil_optional_subdirectory(can)

@@ -6,6 +6,4 @@ add_subdirectory(robot)
 add_subdirectory(wire)
 add_subdirectory(pipeline)
 # controller/: the CAN message set (DBC) with end-to-end protection, for gateway and controller.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
-  add_subdirectory(controller)
-endif()
+vigil_optional_subdirectory(controller)

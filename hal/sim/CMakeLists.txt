@@ -11,6 +11,4 @@ endif()
 vigil_add_library(vigil_hal_simsource SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sim_frame_source.cpp
                   DEPS vigil_sim vigil_hal_posix)
 # controller/: vigil-robot-sim, the simulated 6-axis robot controller on the CAN/SLCAN link.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
-  add_subdirectory(controller)
-endif()
+vigil_optional_subdirectory(controller)

@@ -191,32 +191,6 @@ bool plain_file_name(const std::string& s) {
          s.find('\\') == std::string::npos && s.find('\0') == std::string::npos;
 }
 
-Workcell parse_workcell(const YamlNode& n, const std::string& directory) {
-  n.expect_keys({"monitored_volume", "robot_urdf", "robot_base"});
-  Workcell w;
-  const YamlNode mv = n.get("monitored_volume");
-  mv.expect_keys({"min", "max"});
-  w.monitored_volume.min = mv.get("min").as_vec3(kCoordinate);
-  w.monitored_volume.max = mv.get("max").as_vec3(kCoordinate);
-  for (int i = 0; i < 3; ++i) {
-    if (!(w.monitored_volume.max[i] > w.monitored_volume.min[i])) {
-      mv.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
-                                fmt(w.monitored_volume.max[i]) + " <= min " +
-                                fmt(w.monitored_volume.min[i]) + ")");
-    }
-  }
-  const YamlNode urdf = n.get("robot_urdf");
-  std::filesystem::path p(urdf.as_string());
-  if (p.empty()) urdf.fail("expected a file path, got an empty string");
-  if (p.is_relative()) p = std::filesystem::path(directory.empty() ? "." : directory) / p;
-  p = p.lexically_normal();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) urdf.fail("URDF file not found: " + p.string());
-  w.robot_urdf = p.string();
-  if (const auto base = n.find("robot_base")) w.robot_base = parse_pose(*base);
-  return w;
-}
-
 ReplayFrame parse_frame(const YamlNode& n, SensorType type, const CameraFile& cam,
                         const ReplayFrame* previous) {
   n.expect_keys({"index", "t", "files"});
@@ -365,6 +339,32 @@ CameraFile parse_root(const YamlNode& root, const std::string& directory) {
 }
 
 }  // namespace
+
+Workcell parse_workcell(const YamlNode& n, const std::string& directory) {
+  n.expect_keys({"monitored_volume", "robot_urdf", "robot_base"});
+  Workcell w;
+  const YamlNode mv = n.get("monitored_volume");
+  mv.expect_keys({"min", "max"});
+  w.monitored_volume.min = mv.get("min").as_vec3(kCoordinate);
+  w.monitored_volume.max = mv.get("max").as_vec3(kCoordinate);
+  for (int i = 0; i < 3; ++i) {
+    if (!(w.monitored_volume.max[i] > w.monitored_volume.min[i])) {
+      mv.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
+                                fmt(w.monitored_volume.max[i]) + " <= min " +
+                                fmt(w.monitored_volume.min[i]) + ")");
+    }
+  }
+  const YamlNode urdf = n.get("robot_urdf");
+  std::filesystem::path p(urdf.as_string());
+  if (p.empty()) urdf.fail("expected a file path, got an empty string");
+  if (p.is_relative()) p = std::filesystem::path(directory.empty() ? "." : directory) / p;
+  p = p.lexically_normal();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) urdf.fail("URDF file not found: " + p.string());
+  w.robot_urdf = p.string();
+  if (const auto base = n.find("robot_base")) w.robot_base = parse_pose(*base);
+  return w;
+}
 
 const char* to_string(FrameFileKind kind) {
   const auto i = static_cast<std::size_t>(kind);

@@ -83,6 +83,11 @@ struct CameraFile {
   std::string file_path(const ReplayFrame& frame, FrameFileKind kind) const;
 };
 
+// The `workcell` block (also the gateway configuration's): monitored volume, robot URDF
+// (relative paths resolved against `directory`, which must hold the file), robot base pose.
+// Throws config::Error.
+Workcell parse_workcell(const config::YamlNode& n, const std::string& directory);
+
 // Reads and validates a camera file. Throws config::Error.
 CameraFile load_camera_file(const std::string& path);
 // Same from text (tests): `source_name` stands for the file in messages and `directory` is the

@@ -1,5 +1,3 @@
-foreach(part ${VIGIL_GATEWAY_PARTS})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+foreach(part completion fusion ssm service)
+  vigil_optional_subdirectory(${part})
 endforeach()

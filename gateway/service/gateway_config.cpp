@@ -1,0 +1,142 @@
+// Reading the gateway configuration (see gateway_config.hpp).
+#include "gateway/service/gateway_config.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string_view>
+
+#include "shared/config/error.hpp"
+#include "shared/config/yaml_reader.hpp"
+
+namespace vigil::gateway {
+namespace {
+
+using config::Range;
+using config::YamlNode;
+
+// The bit rates an SLCAN adapter can select (S0..S8).
+constexpr std::uint32_t kBitrates[] = {10000,  20000,  50000,  100000, 125000,
+                                       250000, 500000, 800000, 1000000};
+
+std::string resolve(const std::string& directory, const std::string& file) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(directory.empty() ? "." : directory) / p;
+  return p.lexically_normal().string();
+}
+
+hal::UdpEndpoint parse_listen(const YamlNode& n) {
+  std::string error;
+  const auto e = hal::parse_endpoint(n.as_string(), "listen", hal::PortRule::kLocal, error);
+  if (!e) n.fail(error);
+  return *e;
+}
+
+GatewayCamera parse_camera(const YamlNode& n, const std::string& directory,
+                           const board::BoardConfig& default_board) {
+  n.expect_keys({"file", "level", "board"});
+  const YamlNode f = n.get("file");
+  const std::string path = resolve(directory, f.as_string());
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) f.fail("camera file not found: " + path);
+  GatewayCamera c;
+  c.file = cam::load_camera_file(path);
+  c.level = c.file.level;
+  if (const auto l = n.find("level")) c.level = static_cast<int>(l->as_integer(0, 5));
+  std::optional<board::BoardConfig> own;
+  if (const auto b = n.find("board")) own = board::load_board(resolve(directory, b->as_string()));
+  const board::BoardConfig& brd = own ? *own : default_board;
+  c.capacity = brd.capacities(c.file.model.type);
+  c.max_datagram = brd.max_datagram;
+  return c;
+}
+
+ControllerConfig parse_controller(const YamlNode& n, const std::string& directory) {
+  n.expect_keys({"transport", "device", "bitrate", "candump", "receive_timeout_s"});
+  ControllerConfig c;
+  c.transport =
+      n.get("transport")
+          .as_enum<Transport>({{"slcan", Transport::kSlcan}, {"socketcan", Transport::kSocketCan}});
+  c.device = n.get("device").as_string();
+  if (c.device.empty()) n.fail_member("device", "expected a tty path or CAN interface name");
+  if (const auto b = n.find("bitrate")) {
+    c.bitrate = static_cast<std::uint32_t>(b->as_integer(1, 1000000));
+    bool known = false;
+    for (std::uint32_t k : kBitrates)
+      known = known || k == c.bitrate;
+    if (!known) {
+      b->fail(
+          "not a CAN bit rate an SLCAN adapter selects (10000, 20000, 50000, 100000, "
+          "125000, 250000, 500000, 800000, 1000000)");
+    }
+  }
+  if (const auto d = n.find("candump")) c.candump = resolve(directory, d->as_string());
+  c.receive_timeout_s = n.number_or("receive_timeout_s", c.receive_timeout_s, Range::positive());
+  return c;
+}
+
+FailSafeConfig parse_fail_safe(const YamlNode& n) {
+  n.expect_keys({"camera_silence_periods", "max_invalid_frames", "recovery_s"});
+  FailSafeConfig f;
+  f.camera_silence_periods =
+      n.number_or("camera_silence_periods", f.camera_silence_periods, Range::closed(1.0, 100.0));
+  if (const auto m = n.find("max_invalid_frames")) {
+    f.max_invalid_frames = static_cast<int>(m->as_integer(1, 1000));
+  }
+  f.recovery_s = n.number_or("recovery_s", f.recovery_s, Range::non_negative());
+  return f;
+}
+
+GatewayConfig from_root(const YamlNode& root, const std::string& source_name,
+                        const std::string& directory) {
+  root.expect_keys({"listen", "node_id", "cycle_s", "workcell", "camera_board", "cameras", "ssm",
+                    "controller", "fail_safe", "status_period_s"});
+  GatewayConfig g;
+  g.path = source_name;
+  g.listen = parse_listen(root.get("listen"));
+  if (const auto id = root.find("node_id")) {
+    g.node_id = static_cast<std::uint16_t>(id->as_integer(0, 0xFFFE));
+  }
+  g.cycle_s = root.number_or("cycle_s", g.cycle_s, Range::closed(0.001, 1.0));
+  g.workcell = cam::parse_workcell(root.get("workcell"), directory);
+  const YamlNode board_key = root.get("camera_board");
+  g.camera_board = resolve(directory, board_key.as_string());
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(g.camera_board, ec)) {
+    board_key.fail("board file not found: " + g.camera_board);
+  }
+  const board::BoardConfig default_board = board::load_board(g.camera_board);
+  const YamlNode cams = root.get("cameras");
+  for (const YamlNode& c : cams.items(1, 64)) {
+    GatewayCamera cam = parse_camera(c, directory, default_board);
+    if (cam.file.node_id == g.node_id) {
+      c.fail_member("file", "camera node_id " + std::to_string(cam.file.node_id) +
+                                " is the gateway's node_id");
+    }
+    for (const GatewayCamera& other : g.cameras) {
+      if (other.file.node_id == cam.file.node_id) {
+        c.fail_member("file", "node_id " + std::to_string(cam.file.node_id) + " of " +
+                                  cam.file.path + " is already used by " + other.file.path);
+      }
+    }
+    g.cameras.push_back(std::move(cam));
+  }
+  g.ssm = ssm::load_ssm_parameters(root.get("ssm"));
+  g.controller = parse_controller(root.get("controller"), directory);
+  if (const auto f = root.find("fail_safe")) g.fail_safe = parse_fail_safe(*f);
+  g.status_period_s = root.number_or("status_period_s", g.status_period_s, Range::positive());
+  return g;
+}
+
+}  // namespace
+
+GatewayConfig parse_gateway_config(const std::string& text, const std::string& source_name,
+                                   const std::string& directory) {
+  return from_root(YamlNode::parse(text, source_name), source_name, directory);
+}
+
+GatewayConfig load_gateway_config(const std::string& path) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return from_root(YamlNode::load_file(path), path, dir.empty() ? "." : dir);
+}
+
+}  // namespace vigil::gateway

@@ -1,0 +1,1 @@
+vigil_module_tests(gateway_service DEPS vigil_gateway_service vigil_firmware)
