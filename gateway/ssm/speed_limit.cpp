@@ -58,11 +58,21 @@ SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
   SpeedLimit out;
   const double tr = p.controller_reaction_s + in.latency_s;
   out.reaction_s = tr;
-  const bool ok = std::isfinite(in.separation_m) && in.separation_m >= 0.0 &&
+  // +inf: nothing may be occupied (no object anywhere): full speed.
+  const bool ok = !std::isnan(in.separation_m) && in.separation_m >= 0.0 &&
                   std::isfinite(in.latency_s) && in.latency_s >= 0.0 && in.extension >= 0.0 &&
                   in.extension <= 1.0 && p.stopping_count > 0;
   if (!ok) return out;  // override 0, kInvalidInput
   const StopModel m = stop_model(p, in.extension);
+  if (std::isinf(in.separation_m)) {
+    out.reason = LimitReason::kFree;
+    out.override_fraction = 1.0;
+    out.max_tool_speed_mps = p.max_tool_speed_mps;
+    out.stop_time_s = stop_time(m, p.max_tool_speed_mps);
+    out.stop_distance_m = stop_distance(m, p.max_tool_speed_mps);
+    out.protective_distance_m = protective_distance(p, p.max_tool_speed_mps, tr, in.extension);
+    return out;
+  }
   // S_p(v) = v^2/(2a) + v (T_r + t_d + v_h/a) + v_h (T_r + t_d) + C + Z_d + Z_r <= S:
   // the positive root of A v^2 + B v - R = 0 (A = 0 for an instantaneous stop), in the form
   // without cancellation.

@@ -19,7 +19,7 @@
 namespace vigil::ssm {
 
 struct SsmInput {
-  double separation_m = 0.0;  // minimum distance robot <-> unknown, at capture time
+  double separation_m = 0.0;  // minimum distance robot <-> unknown, at capture time; +inf: none
   double latency_s = 0.0;     // capture -> command (measured)
   double extension = 1.0;     // arm extension as a fraction of reach (from the configuration)
 };

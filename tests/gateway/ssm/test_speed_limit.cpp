@@ -72,6 +72,14 @@ TEST(SpeedLimit, FarIsFreeNearIsStop) {
   EXPECT_LT(crawl.override_fraction, 0.02);
 }
 
+TEST(SpeedLimit, NothingOccupiedIsFree) {
+  const SpeedLimit l =
+      compute_speed_limit(params(), {std::numeric_limits<double>::infinity(), 0.05, 1.0});
+  EXPECT_EQ(l.reason, LimitReason::kFree);
+  EXPECT_DOUBLE_EQ(l.override_fraction, 1.0);
+  EXPECT_NEAR(l.protective_distance_m, 2.03, 1e-12);
+}
+
 TEST(SpeedLimit, LatencyCostsSpeed) {
   const SsmParameters p = params();
   const double fast = compute_speed_limit(p, {1.21, 0.05, 1.0}).override_fraction;
