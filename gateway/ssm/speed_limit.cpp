@@ -46,12 +46,12 @@ double fixed_terms(const SsmParameters& p) {
 
 }  // namespace
 
-double protective_distance(const SsmParameters& p, double v_r, double reaction_s,
-                           double extension) {
+double protective_distance(const SsmParameters& p, double v_r, double reaction_s, double extension,
+                           double current_speed_mps) {
   const StopModel m = stop_model(p, extension);
   const double ts = stop_time(m, v_r);
-  return p.human_speed_mps * (reaction_s + ts) + v_r * reaction_s + stop_distance(m, v_r) +
-         fixed_terms(p);
+  return p.human_speed_mps * (reaction_s + ts) + std::max(v_r, current_speed_mps) * reaction_s +
+         stop_distance(m, v_r) + fixed_terms(p);
 }
 
 SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
@@ -60,6 +60,7 @@ SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
   out.reaction_s = tr;
   // +inf: nothing may be occupied (no object anywhere): full speed.
   const bool ok = !std::isnan(in.separation_m) && in.separation_m >= 0.0 &&
+                  std::isfinite(in.current_speed_mps) && in.current_speed_mps >= 0.0 &&
                   std::isfinite(in.latency_s) && in.latency_s >= 0.0 && in.extension >= 0.0 &&
                   in.extension <= 1.0 && p.stopping_count > 0;
   if (!ok) return out;  // override 0, kInvalidInput
@@ -70,7 +71,8 @@ SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
     out.max_tool_speed_mps = p.max_tool_speed_mps;
     out.stop_time_s = stop_time(m, p.max_tool_speed_mps);
     out.stop_distance_m = stop_distance(m, p.max_tool_speed_mps);
-    out.protective_distance_m = protective_distance(p, p.max_tool_speed_mps, tr, in.extension);
+    out.protective_distance_m =
+        protective_distance(p, p.max_tool_speed_mps, tr, in.extension, in.current_speed_mps);
     return out;
   }
   // S_p(v) = v^2/(2a) + v (T_r + t_d + v_h/a) + v_h (T_r + t_d) + C + Z_d + Z_r <= S:
@@ -83,6 +85,12 @@ SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
   double v = 0.0;
   if (R > 0.0) {
     v = 2.0 * R / (B + std::sqrt(B * B + 4.0 * A * R));  // stable form; A = 0 gives R / B
+  }
+  if (v < in.current_speed_mps) {
+    // The robot keeps its current speed through T_r: S_r = current * T_r is a constant term.
+    const double R2 = R - in.current_speed_mps * tr;
+    const double B2 = B - tr;
+    v = R2 > 0.0 ? 2.0 * R2 / (B2 + std::sqrt(B2 * B2 + 4.0 * A * R2)) : 0.0;
   }
   if (v >= p.max_tool_speed_mps) {
     v = p.max_tool_speed_mps;
@@ -97,7 +105,7 @@ SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in) {
   out.override_fraction = std::clamp(v / p.max_tool_speed_mps, 0.0, 1.0);
   out.stop_time_s = stop_time(m, v);
   out.stop_distance_m = stop_distance(m, v);
-  out.protective_distance_m = protective_distance(p, v, tr, in.extension);
+  out.protective_distance_m = protective_distance(p, v, tr, in.extension, in.current_speed_mps);
   return out;
 }
 

@@ -3,7 +3,8 @@
 //
 //   S_p = S_h + S_r + S_s + C + Z_d + Z_r
 //   S_h = v_h (T_r + T_s)      human moving towards the robot while it reacts and stops
-//   S_r = v_r T_r              robot moving at its speed while the system reacts
+//   S_r = v_r T_r              robot moving at its speed while the system reacts (at the
+//                              larger of the allowed and its current speed)
 //   S_s = stopping distance    from the robot's stopping data for its configuration
 //
 // and its inverse: the fastest robot speed v_r whose S_p still fits in the measured
@@ -22,6 +23,9 @@ struct SsmInput {
   double separation_m = 0.0;  // minimum distance robot <-> unknown, at capture time; +inf: none
   double latency_s = 0.0;     // capture -> command (measured)
   double extension = 1.0;     // arm extension as a fraction of reach (from the configuration)
+  // The fastest the robot may be moving now (e.g. the highest limit sent within the stopping
+  // time): during T_r it keeps going at up to this, so S_r = max(current, v_r) T_r.
+  double current_speed_mps = 0.0;
 };
 
 enum class LimitReason : std::uint8_t {
@@ -42,7 +46,8 @@ struct SpeedLimit {
 };
 
 // S_p for robot speed v_r (m/s). O(stopping entries). p must satisfy check_ssm_parameters.
-double protective_distance(const SsmParameters& p, double v_r, double reaction_s, double extension);
+double protective_distance(const SsmParameters& p, double v_r, double reaction_s, double extension,
+                           double current_speed_mps = 0.0);
 
 // The limit for one cycle. O(stopping entries), no heap. Bad input gives override 0.
 SpeedLimit compute_speed_limit(const SsmParameters& p, const SsmInput& in);

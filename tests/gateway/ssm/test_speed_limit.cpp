@@ -80,6 +80,27 @@ TEST(SpeedLimit, NothingOccupiedIsFree) {
   EXPECT_NEAR(l.protective_distance_m, 2.03, 1e-12);
 }
 
+TEST(SpeedLimit, AFasterRobotKeepsItsSpeedThroughTheReactionTime) {
+  const SsmParameters p = params();
+  // Moving at 2 m/s now, S_r = 2 * 0.1 = 0.2 whatever is allowed. v = 1 then costs
+  // 0.64 + 0.2 + 0.2 + 0.27 = 1.31 (by hand, as ProtectiveDistanceByHand with S_r 0.2).
+  EXPECT_NEAR(protective_distance(p, 1.0, 0.1, 1.0, 2.0), 1.31, 1e-12);
+  SsmInput in{1.31, 0.05, 1.0};
+  in.current_speed_mps = 2.0;
+  const SpeedLimit l = compute_speed_limit(p, in);
+  EXPECT_NEAR(l.max_tool_speed_mps, 1.0, 1e-9);
+  EXPECT_NEAR(l.protective_distance_m, 1.31, 1e-9);
+  // Below 0.59 + 0.2 nothing is allowed.
+  in.separation_m = 0.78;
+  EXPECT_EQ(compute_speed_limit(p, in).reason, LimitReason::kStop);
+  // A slower current speed changes nothing (S_r uses the allowed speed).
+  in = {1.21, 0.05, 1.0};
+  in.current_speed_mps = 0.5;
+  EXPECT_NEAR(compute_speed_limit(p, in).max_tool_speed_mps, 1.0, 1e-9);
+  in.current_speed_mps = -1.0;
+  EXPECT_EQ(compute_speed_limit(p, in).reason, LimitReason::kInvalidInput);
+}
+
 TEST(SpeedLimit, LatencyCostsSpeed) {
   const SsmParameters p = params();
   const double fast = compute_speed_limit(p, {1.21, 0.05, 1.0}).override_fraction;
@@ -110,7 +131,7 @@ TEST(SpeedLimit, BadInputStops) {
   for (const SsmInput in :
        {SsmInput{nan, 0.0, 1.0}, SsmInput{-0.1, 0.0, 1.0}, SsmInput{1.0, -0.01, 1.0},
         SsmInput{1.0, nan, 1.0}, SsmInput{1.0, 0.0, 1.5}, SsmInput{1.0, 0.0, nan},
-        SsmInput{std::numeric_limits<double>::infinity(), 0.0, 1.0}}) {
+        SsmInput{1.0, std::numeric_limits<double>::infinity(), 1.0}}) {
     const SpeedLimit l = compute_speed_limit(p, in);
     EXPECT_EQ(l.reason, LimitReason::kInvalidInput);
     EXPECT_EQ(l.override_fraction, 0.0);
