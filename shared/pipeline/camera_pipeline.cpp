@@ -183,8 +183,13 @@ struct CameraPipeline::Impl {
     return m;
   }
 
+  // gateway: the completion path (complete()): level 5's steps without C.b, and B.a skipped
+  // (not the frame) without a robot state. from_classes: `classes` already holds the frame's
+  // segmentation (checked by the caller); A.a is skipped.
   const FrameResult& run(const DepthFrame* df, const BayerFrame* bf, const FrameMeta& meta,
-                         const RobotJoints* robot);
+                         const RobotJoints* robot, bool gateway = false, bool from_classes = false);
+  // Appends the outside pieces after the first hull_count hulls; returns the total.
+  std::size_t append_outside(std::size_t hull_count);
   void list_pixels(FrameResult& r, std::size_t n, const DepthFrame* df, bool& overflow);
   void lift_points(FrameResult& r, std::size_t n, bool& overflow, bool& degraded);
   std::size_t build_hulls(FrameResult& r, std::size_t n, const DepthFrame* df, bool& overflow,
@@ -251,8 +256,20 @@ struct CameraPipeline::Impl {
   std::vector<geo::Pixel> piece_hull;
 
   FrameResult result;
+  Occupancy occupancy;
   PipelineCounters counters;
 };
+
+std::size_t CameraPipeline::Impl::append_outside(std::size_t hull_count) {
+  std::size_t n = hull_count;
+  for (const geo::Polytope* piece : outside.pieces()) {
+    if (n >= hull_ptrs.size()) break;
+    hull_ptrs[n] = piece;
+    kinds[n] = wire::ObjectKind::kUnseen;
+    ++n;
+  }
+  return n;
+}
 
 void CameraPipeline::Impl::list_pixels(FrameResult& r, std::size_t n, const DepthFrame* df,
                                        bool& overflow) {
@@ -444,13 +461,7 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
   wire::MinimumDistance& d = r.distance;
   d.frame = r.info;
   // The space outside this camera's view volume counts as occupied (unseen).
-  std::size_t n = hull_count;
-  for (const geo::Polytope* piece : outside.pieces()) {
-    if (n >= hull_ptrs.size()) break;
-    hull_ptrs[n] = piece;
-    kinds[n] = wire::ObjectKind::kUnseen;
-    ++n;
-  }
+  const std::size_t n = append_outside(hull_count);
   if (!build_safety_zone(g, settings.safety_margin_m, zone)) {
     d.distance = 0.0f;
     r.info.flags |= wire::frame_flag::kDegraded;
@@ -485,11 +496,14 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
 }
 
 const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFrame* bf,
-                                             const FrameMeta& meta, const RobotJoints* robot) {
-  require_learned();
+                                             const FrameMeta& meta, const RobotJoints* robot,
+                                             bool gateway, bool from_classes) {
+  if (!from_classes) require_learned();
   FrameResult& r = result;
   r = FrameResult{};
-  r.level = settings.level;
+  occupancy = Occupancy{};
+  const int level = gateway ? 5 : settings.level;
+  r.level = level;
   r.info.frame_number = meta.frame_number;
   r.info.camera = depth ? wire::CameraKind::kDepth : wire::CameraKind::kColour;
   ++counters.frames;
@@ -503,7 +517,9 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
     ++counters.corrupt_frames;
     std::fill(classes.begin(), classes.end(), kInvalid);
     degraded = true;
-  } else if (settings.level >= 1) {
+  } else if (from_classes) {
+    // The caller wrote the segmentation into `classes`.
+  } else if (level >= 1) {
     const SegmentStats st =
         depth ? depth_segmenter->segment(*df, cls) : colour_segmenter->segment(*bf, cls);
     shape_ok = st.ok;
@@ -520,6 +536,9 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   }
   r.ok = true;
   timer.lap(Stage::kSegment);
+  // Hulls in the occupancy (with the outside pieces after the first hull_count); none: npos.
+  std::size_t occupancy_n = static_cast<std::size_t>(-1);
+  std::size_t hull_count = 0;
   auto finish = [&](bool overflow) -> const FrameResult& {
     if (overflow) {
       r.info.flags |= wire::frame_flag::kCapacityOverflow;
@@ -527,16 +546,23 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
     }
     if (degraded) r.info.flags |= wire::frame_flag::kDegraded;
     if (r.level == 5) r.distance.frame = r.info;
+    if (occupancy_n != static_cast<std::size_t>(-1)) {
+      occupancy.ok = true;
+      occupancy.info = r.info;
+      occupancy.hulls = std::span<const geo::Polytope* const>(hull_ptrs.data(), occupancy_n);
+      occupancy.kinds = std::span<const wire::ObjectKind>(kinds.data(), occupancy_n);
+      occupancy.outside_first = hull_count;
+    }
     return r;
   };
-  if (settings.level == 0) return finish(false);
+  if (level == 0) return finish(false);
   r.classes = cls;
-  if (settings.level == 1) return finish(false);
+  if (level == 1) return finish(false);
 
   // B.a (level 5 only; lower levels leave it to the gateway, paper III.C): the robot at the
   // robot state's configuration, rendered into this camera, explains its own pixels.
   bool robot_known = false;
-  if (settings.level == 5) {
+  if (level == 5) {
     const bool fresh = robot != nullptr && robot->dof == robot_model.dof &&
                        robot->measured_ns <= meta.capture_ns + settings.max_robot_state_age_ns &&
                        meta.capture_ns <= robot->measured_ns + settings.max_robot_state_age_ns;
@@ -550,10 +576,14 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
       // Nowhere known for the robot: nothing is known to be safe.
       ++counters.stale_robot_frames;
       r.info.flags |= wire::frame_flag::kRobotStateStale;
+      if (gateway) r.info.robot_state_sequence = wire::kNoRobotState;
       r.distance.distance = 0.0f;
       timer.lap(Stage::kVirtualRobot);
-      return finish(false);
+      // The gateway goes on without B.a: the robot's pixels stay unknown objects (safe side).
+      if (!gateway) return finish(false);
     }
+  }
+  if (robot_known) {
     const ImageView<float> rr(width, height, robot_range);
     const RobotRenderStats rs = renderer.render(geometry, 0.0f, rr);
     if (!rs.ok) degraded = true;
@@ -598,21 +628,25 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   }
   timer.lap(Stage::kLabel);
 
-  if (settings.level == 2 || settings.level == 3) {
+  if (level == 2 || level == 3) {
     list_pixels(r, n, df, overflow);
-    if (settings.level == 2) return finish(overflow);
+    if (level == 2) return finish(overflow);
     lift_points(r, n, overflow, degraded);
     timer.lap(Stage::kLift);
     return finish(overflow);
   }
 
   // A.d (levels 4, 5).
-  const std::size_t hull_count = build_hulls(r, n, df, overflow, degraded);
+  hull_count = build_hulls(r, n, df, overflow, degraded);
   timer.lap(Stage::kHull);
-  if (settings.level == 4) return finish(overflow);
+  if (level == 4 || gateway) {
+    occupancy_n = append_outside(hull_count);
+    return finish(overflow);
+  }
 
   // C.a / C.b.
   distance(r, hull_count, geometry);
+  occupancy_n = std::min(hull_count + outside.pieces().size(), hull_ptrs.size());
   timer.lap(Stage::kDistance);
   return finish(overflow);
 }
@@ -708,6 +742,54 @@ const FrameResult& CameraPipeline::process(const BayerFrame& frame, const FrameM
                                            const RobotJoints* robot) {
   if (impl_->depth) throw std::invalid_argument("CameraPipeline: colour frame for a depth camera");
   return impl_->run(nullptr, &frame, meta, robot);
+}
+
+const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classes,
+                                            ImageView<const float> range, const FrameMeta& meta,
+                                            const RobotJoints* robot) {
+  Impl& m = *impl_;
+  const bool shape_ok =
+      classes.same_shape(m.width, m.height) &&
+      (m.depth ? range.same_shape(m.width, m.height) : (range.pixels.empty() && range.width == 0));
+  if (!shape_ok) {
+    FrameResult& r = m.result;
+    r = FrameResult{};
+    m.occupancy = Occupancy{};
+    r.level = 5;
+    r.info.frame_number = meta.frame_number;
+    r.info.camera = m.depth ? wire::CameraKind::kDepth : wire::CameraKind::kColour;
+    ++m.counters.frames;
+    ++m.counters.rejected_frames;
+    return r;
+  }
+  // Only background and foreground are taken as given; anything else is unseen.
+  for (std::size_t i = 0; i < m.pixel_count; ++i) {
+    const std::uint8_t c = classes.pixels[i];
+    m.classes[i] = (c == kBackground || c == kForeground) ? c : kInvalid;
+  }
+  if (!m.depth) return m.run(nullptr, nullptr, meta, robot, true, true);
+  const DepthFrame view{m.width, m.height, range.pixels, {}, {}};
+  return m.run(&view, nullptr, meta, robot, true, true);
+}
+
+const FrameResult& CameraPipeline::complete(const DepthFrame& frame, const FrameMeta& meta,
+                                            const RobotJoints* robot) {
+  if (!impl_->depth) throw std::invalid_argument("CameraPipeline: depth frame for a colour camera");
+  return impl_->run(&frame, nullptr, meta, robot, true);
+}
+
+const FrameResult& CameraPipeline::complete(const BayerFrame& frame, const FrameMeta& meta,
+                                            const RobotJoints* robot) {
+  if (impl_->depth) throw std::invalid_argument("CameraPipeline: colour frame for a depth camera");
+  return impl_->run(nullptr, &frame, meta, robot, true);
+}
+
+const Occupancy& CameraPipeline::occupancy() const {
+  return impl_->occupancy;
+}
+
+bool CameraPipeline::background_learned() const {
+  return impl_->depth ? impl_->depth_segmenter.has_value() : impl_->colour_segmenter.has_value();
 }
 
 const cam::CameraModel& CameraPipeline::camera() const {

@@ -102,6 +102,22 @@ struct FrameResult {
   std::array<std::uint64_t, static_cast<std::size_t>(Stage::kCount)> stage_ns{};
 };
 
+// The camera's occupancy of the last frame (gateway completion, issue 4): every hull the frame
+// produced with its kind, then the pieces of the monitored volume outside the view volume
+// (unseen_space.hpp, kind kUnseen). After complete() (and process() at level 5): detected
+// objects (kDetected), unseen regions (kUnseen), the robot's shadow cones (kRobot: B.a ran when
+// info.robot_state_sequence != kNoRobotState), outside pieces. After process() at level 4: the
+// same without B.a (the robot is among the kDetected hulls), and the outside pieces. Otherwise
+// (levels 0..3, a rejected frame, level 5 without a robot state) ok is false and both spans are
+// empty. Spans valid until the next call.
+struct Occupancy {
+  bool ok = false;
+  wire::FrameInfo info;  // flags: kDegraded, kCapacityOverflow, kRobotStateStale
+  std::span<const geo::Polytope* const> hulls;
+  std::span<const wire::ObjectKind> kinds;  // same length and order as hulls
+  std::size_t outside_first = 0;            // hulls[outside_first..] are the outside pieces
+};
+
 struct PipelineCounters {
   std::uint64_t frames = 0;
   std::uint64_t rejected_frames = 0;
@@ -144,6 +160,29 @@ class CameraPipeline {
                              const RobotJoints* robot);
   const FrameResult& process(const BayerFrame& frame, const FrameMeta& meta,
                              const RobotJoints* robot);
+
+  // Gateway completion (issue 4): the steps a camera's level left, with this very code. The
+  // level in settings() is ignored: A.b, A.d and B.a (at `robot`, the state nearest the capture
+  // time; null, of the wrong dof, or older than max_robot_state_age_ns against meta.capture_ns:
+  // B.a is skipped, the robot's pixels stay unknown objects, frame_flag::kRobotStateStale) are
+  // run, then the outside pieces are added; C.b is not (distance stays 0). The result's hulls
+  // and occupancy() hold the hulls with their kinds; the result's level is 5.
+  //  - From a segmentation image (levels 1..3): classes holds kBackground / kForeground /
+  //    kInvalid (any other value is read as kInvalid: unseen, the safe side); depth cameras give
+  //    the range of every pixel (what a level-1 payload carries; 0 or non-finite: unknown),
+  //    colour cameras an empty range view. A wrong shape rejects the frame (ok false).
+  //  - From a frame (level 0): A.a with the background learned here first (process() rules).
+  // No heap. Throws std::logic_error for a frame before finish_learning(), std::invalid_argument
+  // for a frame of the other camera kind (as process()).
+  const FrameResult& complete(ImageView<const std::uint8_t> classes, ImageView<const float> range,
+                              const FrameMeta& meta, const RobotJoints* robot);
+  const FrameResult& complete(const DepthFrame& frame, const FrameMeta& meta,
+                              const RobotJoints* robot);
+  const FrameResult& complete(const BayerFrame& frame, const FrameMeta& meta,
+                              const RobotJoints* robot);
+  // The occupancy of the last process() / complete() call (see Occupancy).
+  const Occupancy& occupancy() const;
+  bool background_learned() const;  // finish_learning() has run
 
   const cam::CameraModel& camera() const;
   const PipelineCounters& counters() const;

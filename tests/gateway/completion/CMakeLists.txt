@@ -1,0 +1,1 @@
+vigil_module_tests(gateway_completion DEPS vigil_gateway_completion vigil_pipeline vigil_sim)

@@ -1,0 +1,266 @@
+#pragma once
+// Test rig for gateway completion: one simulated demo camera (hal/sim) with its camera pipeline
+// (background learned from frames of the empty cell), the real wire path (LevelEncoder, then the
+// shared/wire decoders inside CameraCompleter) and a completer for that camera; plus the ground
+// truth helpers (visible object surface points, sampled on the simulator's primitives).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <random>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "gateway/completion/camera_completer.hpp"
+#include "hal/sim/raycast.hpp"
+#include "shared/pipeline/camera_pipeline.hpp"
+#include "shared/pipeline/cone_hull.hpp"
+#include "shared/pipeline/level_payload.hpp"
+#include "tests/shared/pipeline/sim_frames.hpp"
+
+namespace vigil::completion::test {
+
+using geo::Vec2;
+using geo::Vec3;
+using pipeline::test::SimCamera;
+
+// pixels_per_object 0: every pixel of the image (no reduced lists).
+inline pipeline::PipelineCapacity pipeline_capacity(bool depth, int pixels_per_object = 0) {
+  pipeline::PipelineCapacity c;
+  c.max_objects = 32;
+  c.max_unseen_objects = 32;
+  c.max_pixels_per_object = pixels_per_object > 0 ? pixels_per_object : (depth ? 19200 : 65536);
+  c.max_hull_vertices = 64;
+  return c;
+}
+
+inline CompleterCapacity completer_capacity(bool depth) {
+  CompleterCapacity c;
+  c.pipeline = pipeline_capacity(depth);
+  c.max_hull_vertices = static_cast<std::uint32_t>(pipeline::cone_vertex_capacity(64));
+  return c;
+}
+
+struct Rig {
+  // camera_pixels_per_object: the camera's list capacity (0: unlimited); a smaller one makes it
+  // send large objects as their silhouette corners (flag kMerged).
+  explicit Rig(std::size_t camera, int level, int camera_pixels_per_object = 0)
+      : world(sim::load_scenario(pipeline::test::demo_scenario())),
+        cam(world, camera),
+        model(world.cameras()[camera]),
+        encoder(cam.width(), cam.height()) {
+    pipeline::PipelineSettings s;
+    s.level = level;
+    pipe = std::make_unique<pipeline::CameraPipeline>(
+        model, world.robot_model(), world.scenario().monitored_volume,
+        pipeline_capacity(cam.depth(), camera_pixels_per_object), s);
+    completer = std::make_unique<CameraCompleter>(
+        static_cast<std::uint16_t>(camera + 1), model, world.robot_model(),
+        world.scenario().monitored_volume, completer_capacity(cam.depth()), CompleterSettings{});
+    payload.resize(pipeline::max_payload(model.type, cam.width(), cam.height(),
+                                         pipeline_capacity(cam.depth())));
+    for (int k = 0; !pipe->learning_done(); ++k) {
+      render_empty(k);
+      if (cam.depth())
+        pipe->learn(cam.depth_frame());
+      else
+        pipe->learn(cam.bayer_frame());
+    }
+    pipe->finish_learning();
+  }
+
+  void render_empty(int k) {
+    const sim::Scene empty;
+    cam.render(empty, world.scenario().seed,
+               pipeline::test::kTrainingFrameBase + static_cast<std::uint64_t>(k), k / cam.fps());
+  }
+
+  // The gateway's level-0 background: level-0 payloads of the same empty-cell frames.
+  void learn_gateway() {
+    const int level = pipe->settings().level;
+    set_level(0);
+    for (int k = 0; !completer->learning_done(); ++k) {
+      render_empty(k);
+      const pipeline::FrameResult& r = process_current(static_cast<std::uint64_t>(k));
+      const auto enc = encode(r);
+      if (!completer->learn(std::span<const std::byte>(payload.data(), enc.size)))
+        throw std::runtime_error("learn refused");
+    }
+    completer->finish_learning();
+    set_level(level);
+  }
+
+  void set_level(int level) {
+    pipeline::PipelineSettings s = pipe->settings();
+    s.level = level;
+    if (!pipe->configure(s)) throw std::runtime_error("configure");
+  }
+
+  // Moves the world to frame k and renders it (t = k / fps).
+  void render(std::uint64_t k) {
+    const double t = static_cast<double>(k) / cam.fps();
+    world.set_time(t);
+    cam.render(world.scene(), world.scenario().seed, k, t);
+    joints.sequence = static_cast<std::uint32_t>(k);
+    joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
+    joints.dof = world.robot_model().dof;
+    const auto q = world.joint_state();
+    std::copy(q.begin(), q.end(), joints.q.begin());
+  }
+
+  const pipeline::FrameResult& process_current(std::uint64_t k) {
+    pipeline::FrameMeta meta;
+    meta.frame_number = static_cast<std::uint32_t>(k);
+    meta.capture_ns = joints.measured_ns;
+    return cam.depth() ? pipe->process(cam.depth_frame(), meta, &joints)
+                       : pipe->process(cam.bayer_frame(), meta, &joints);
+  }
+
+  pipeline::EncodedPayload encode(const pipeline::FrameResult& r) {
+    const wire::Result<pipeline::EncodedPayload> e =
+        cam.depth() ? encoder.encode(r, cam.depth_frame(), payload)
+                    : encoder.encode(r, cam.bayer_frame(), wire::BayerPattern::kRggb, payload);
+    if (!e.ok()) throw std::runtime_error("encode failed");
+    return e.value;
+  }
+
+  // Camera side at its level, then the wire, then the gateway.
+  const fusion::CameraOccupancy& camera_then_gateway(std::uint64_t k,
+                                                     const pipeline::RobotJoints* robot) {
+    const pipeline::FrameResult& r = process_current(k);
+    const pipeline::EncodedPayload e = encode(r);
+    return completer->complete(e.type, std::span<const std::byte>(payload.data(), e.size),
+                               joints.measured_ns, robot);
+  }
+
+  sim::World world;
+  SimCamera cam;
+  cam::CameraModel model;
+  std::unique_ptr<pipeline::CameraPipeline> pipe;
+  std::unique_ptr<CameraCompleter> completer;
+  pipeline::LevelEncoder encoder;
+  std::vector<std::byte> payload;
+  pipeline::RobotJoints joints;
+};
+
+// Ground truth of the current frame: the scene's primitives prepared for rays from the camera.
+class TruthRays {
+ public:
+  TruthRays(const sim::Scene& scene, const cam::CameraModel& model) : origin_(model.focal_point()) {
+    for (const sim::ScenePrimitive& p : scene.static_primitives)
+      prims_.push_back(sim::prepare(p, origin_));
+    for (const sim::ScenePrimitive& p : scene.dynamic_primitives)
+      prims_.push_back(sim::prepare(p, origin_));
+  }
+  // First surface along the unit direction: its truth id and distance.
+  std::uint16_t first_hit(const Vec3& dir, double& t_hit) const {
+    t_hit = std::numeric_limits<double>::infinity();
+    std::uint16_t id = sim::kTruthNone;
+    for (const sim::PreparedPrimitive& p : prims_) {
+      const double th = sim::hit_distance(p, dir);
+      if (th < t_hit) {
+        t_hit = th;
+        id = p.truth_id;
+      }
+    }
+    return id;
+  }
+  const Vec3& origin() const { return origin_; }
+
+ private:
+  Vec3 origin_;
+  std::vector<sim::PreparedPrimitive> prims_;
+};
+
+// Random point on the surface of a box, cylinder or sphere primitive (capsules: false).
+inline bool surface_point(const sim::ScenePrimitive& p, std::mt19937& rng, Vec3& out) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  switch (p.kind) {
+    case sim::ShapeKind::kBox: {
+      const Vec3 h = p.box.half_extents;
+      Vec3 q(h.x() * (2 * u(rng) - 1), h.y() * (2 * u(rng) - 1), h.z() * (2 * u(rng) - 1));
+      const int axis = static_cast<int>(u(rng) * 3) % 3;
+      q[axis] = u(rng) < 0.5 ? -h[axis] : h[axis];
+      out = p.box.pose * q;
+      return true;
+    }
+    case sim::ShapeKind::kCylinder: {
+      const double r = p.cylinder.radius, hh = p.cylinder.half_height;
+      const double a = 6.283185307179586 * u(rng);
+      Vec3 q;
+      if (u(rng) < 0.8) {
+        q = Vec3(r * std::cos(a), r * std::sin(a), hh * (2 * u(rng) - 1));
+      } else {
+        const double s = r * std::sqrt(u(rng));
+        q = Vec3(s * std::cos(a), s * std::sin(a), u(rng) < 0.5 ? -hh : hh);
+      }
+      out = p.cylinder.pose * q;
+      return true;
+    }
+    case sim::ShapeKind::kSphere: {
+      Vec3 d(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+      if (d.norm() < 1e-3) d = Vec3::UnitZ();
+      out = p.sphere.center + p.sphere.radius * d.normalized();
+      return true;
+    }
+    case sim::ShapeKind::kCapsule:
+      return false;
+  }
+  return false;
+}
+
+// A visible object surface point with the pixel it falls in.
+struct SurfaceSample {
+  Vec3 p;
+  int x = 0, y = 0;
+};
+
+// Up to per_primitive samples per unknown-object primitive, visible from the camera (the first
+// hit along the ray is that point) and inside the image.
+inline std::vector<SurfaceSample> visible_object_points(const sim::Scene& scene,
+                                                        const cam::CameraModel& model,
+                                                        std::mt19937& rng, int per_primitive) {
+  const TruthRays rays(scene, model);
+  std::vector<SurfaceSample> out;
+  const int w = model.intrinsics.width, h = model.intrinsics.height;
+  for (const sim::ScenePrimitive& prim : scene.dynamic_primitives) {
+    if (prim.truth_id < sim::kTruthFirstObject) continue;
+    for (int i = 0; i < per_primitive; ++i) {
+      Vec3 p;
+      if (!surface_point(prim, rng, p)) break;
+      const Vec3 d = p - rays.origin();
+      const double dist = d.norm();
+      double th = 0.0;
+      if (rays.first_hit(d / dist, th) != prim.truth_id || std::abs(th - dist) > 1e-6) continue;
+      const std::optional<Vec2> px = model.project(p);
+      if (!px || !model.in_image(*px)) continue;
+      SurfaceSample s;
+      s.p = p;
+      s.x = std::clamp(static_cast<int>(std::lround(px->x())), 0, w - 1);
+      s.y = std::clamp(static_cast<int>(std::lround(px->y())), 0, h - 1);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+// Pieces of the occupancy containing p (within tol), by kind.
+struct Cover {
+  bool any = false;
+  bool unknown_or_unseen = false;
+};
+inline Cover covering(const fusion::CameraOccupancy& occ, const Vec3& p, double tol = 1e-9) {
+  Cover c;
+  for (const fusion::Piece& piece : occ.pieces) {
+    if (!piece.hull->contains(p, tol)) continue;
+    c.any = true;
+    if (piece.kind != fusion::PieceKind::kRobotShadow) c.unknown_or_unseen = true;
+  }
+  return c;
+}
+
+}  // namespace vigil::completion::test
