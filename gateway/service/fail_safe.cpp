@@ -3,15 +3,19 @@
 
 namespace vigil::gateway {
 
-std::string fault_names(std::uint32_t faults) {
+const char* fault_name(int i) {
   static constexpr const char* kNames[fault::kCount] = {
       "startup",          "camera_silent", "camera_invalid",  "camera_degraded", "controller_lost",
       "controller_fault", "overrun",       "fusion_overflow", "no_distance",     "shutdown"};
+  return i >= 0 && i < fault::kCount ? kNames[i] : "unknown";
+}
+
+std::string fault_names(std::uint32_t faults) {
   std::string s;
   for (int i = 0; i < fault::kCount; ++i) {
     if ((faults & (1u << i)) == 0) continue;
     if (!s.empty()) s += '+';
-    s += kNames[i];
+    s += fault_name(i);
   }
   if ((faults >> fault::kCount) != 0) s += s.empty() ? "unknown" : "+unknown";
   return s;

@@ -21,6 +21,8 @@ inline constexpr std::uint32_t kShutdown = 1u << 9;         // SIGTERM: the last
 inline constexpr int kCount = 10;
 }  // namespace fault
 
+// The name of fault bit i (0..fault::kCount-1), e.g. "camera_silent"; "unknown" beyond.
+const char* fault_name(int i);
 // "camera_silent+controller_lost" (empty for 0). Allocates: for logs and status only.
 std::string fault_names(std::uint32_t faults);
 

@@ -33,7 +33,7 @@ hal::UdpEndpoint parse_listen(const YamlNode& n) {
 
 GatewayCamera parse_camera(const YamlNode& n, const std::string& directory,
                            const board::BoardConfig& default_board) {
-  n.expect_keys({"file", "level", "board"});
+  n.expect_keys({"file", "level", "board", "learn_background_at_start"});
   const YamlNode f = n.get("file");
   const std::string path = resolve(directory, f.as_string());
   std::error_code ec;
@@ -42,6 +42,7 @@ GatewayCamera parse_camera(const YamlNode& n, const std::string& directory,
   c.file = cam::load_camera_file(path);
   c.level = c.file.level;
   if (const auto l = n.find("level")) c.level = static_cast<int>(l->as_integer(0, 5));
+  c.learn_background_at_start = n.bool_or("learn_background_at_start", false);
   std::optional<board::BoardConfig> own;
   if (const auto b = n.find("board")) own = board::load_board(resolve(directory, b->as_string()));
   const board::BoardConfig& brd = own ? *own : default_board;

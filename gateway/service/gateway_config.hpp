@@ -15,6 +15,11 @@
 //   cameras:                      # camera files: calibration, node id, type, frame rate, level
 //     - {file: cams/pmd1.yaml, level: 5}   # level overrides the camera file's; `board` the
 //                                          # camera_board for this camera
+//     - {file: cams/col1.yaml, level: 0, learn_background_at_start: true}
+//                                 # level 0 needs a background at the gateway: with this key the
+//                                 # integrator asserts the cell is empty while the gateway starts,
+//                                 # and the first raw frames are learned; without it a level-0
+//                                 # camera contributes nothing (its occupancy is all unseen)
 //   ssm: {...}                    # gateway/ssm/ssm_parameters.hpp
 //   controller:
 //     transport: slcan            # slcan (serial tty, Lawicel) | socketcan (raw CAN socket)
@@ -39,10 +44,11 @@
 namespace vigil::gateway {
 
 struct GatewayCamera {
-  cam::CameraFile file;          // calibration, node id, type, frame rate
-  int level = 0;                 // the level the gateway asks of this camera
-  board::Capacities capacity;    // the camera board's capacities for this camera's type
-  std::size_t max_datagram = 0;  // the camera board's datagram size
+  cam::CameraFile file;                    // calibration, node id, type, frame rate
+  int level = 0;                           // the level the gateway asks of this camera
+  board::Capacities capacity;              // the camera board's capacities for this camera's type
+  std::size_t max_datagram = 0;            // the camera board's datagram size
+  bool learn_background_at_start = false;  // level 0: learn from the first raw frames
 };
 
 enum class Transport : std::uint8_t { kSlcan, kSocketCan };

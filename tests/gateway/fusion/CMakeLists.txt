@@ -1,1 +1,1 @@
-vigil_module_tests(fusion DEPS vigil_gateway_fusion vigil_sim ORACLE_DEPS fcl Qhull::qhull_r)
+vigil_module_tests(gateway_fusion DEPS vigil_gateway_fusion vigil_sim ORACLE_DEPS fcl Qhull::qhull_r)

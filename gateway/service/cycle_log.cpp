@@ -1,0 +1,148 @@
+// JSON Lines record of each gateway cycle (see cycle_log.hpp).
+#include "gateway/service/cycle_log.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+namespace vigil::gateway {
+namespace {
+
+// Appends printf-formatted text; on overflow marks the writer failed.
+struct Writer {
+  std::span<char> out;
+  std::size_t n = 0;
+  bool ok = true;
+  template <class... A>
+  void put(const char* fmt, A... a) {
+    if (!ok) return;
+    const int k = std::snprintf(out.data() + n, out.size() - n, fmt, a...);
+    if (k < 0 || static_cast<std::size_t>(k) >= out.size() - n) {
+      ok = false;
+      return;
+    }
+    n += static_cast<std::size_t>(k);
+  }
+  void number_or_null(const char* key, bool has, double v) {
+    if (has && std::isfinite(v)) {
+      put(",\"%s\":%.6f", key, v);
+    } else {
+      put(",\"%s\":null", key);
+    }
+  }
+  void point(const char* key, const geo::Vec3& p) {
+    put(",\"%s\":[%.4f,%.4f,%.4f]", key, p.x(), p.y(), p.z());
+  }
+};
+
+double s(std::uint64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+double ms(std::uint64_t ns) {
+  return static_cast<double>(ns) * 1e-6;
+}
+
+const char* camera_state(const CameraCycleStatus& c) {
+  if (!c.seen) return "waiting";
+  if (c.silent) return "silent";
+  if (c.invalid) return "invalid";
+  if (!c.occupancy_valid) return "unusable";
+  return "ok";
+}
+
+const char* source_name(fusion::Source src) {
+  switch (src) {
+    case fusion::Source::kFused:
+      return "fused";
+    case fusion::Source::kLevel5:
+      return "level5";
+    case fusion::Source::kNone:
+      break;
+  }
+  return "none";
+}
+
+}  // namespace
+
+std::size_t format_cycle_json(const CycleReport& r, std::span<char> out) {
+  Writer w{out};
+  const bool finite = r.has_distance && std::isfinite(r.distance_m);
+  w.put("{\"cycle\":%llu,\"t\":%.9f", static_cast<unsigned long long>(r.cycle), s(r.t_ns));
+  w.number_or_null("capture_t", r.capture_ns != 0, s(r.capture_ns));
+  w.number_or_null("distance_m", finite, r.distance_m);
+  w.number_or_null("distance_at_send_m", finite, r.distance_at_send_m);
+  w.put(",\"no_object\":%s", r.has_distance && !std::isfinite(r.distance_m) ? "true" : "false");
+  w.put(",\"speed_limit\":%.4f,\"max_tool_speed_mps\":%.4f,\"state\":\"%s\"", r.speed_limit,
+        r.max_tool_speed_mps, to_string(r.state));
+  w.put(",\"faults\":\"");
+  bool first = true;
+  for (int i = 0; i < 32; ++i) {
+    if ((r.faults & (1u << i)) == 0) continue;
+    w.put("%s%s", first ? "" : "+", fault_name(i));
+    first = false;
+  }
+  w.put("\"");
+  w.put(",\"latency_ms\":%.3f,\"source\":\"%s\"", ms(r.latency_ns), source_name(r.source));
+  if (r.source == fusion::Source::kLevel5) {
+    w.put(",\"source_camera\":%u", r.source_camera);
+  } else {
+    w.put(",\"source_camera\":null");
+  }
+  w.point("robot_point", r.robot_point);
+  w.point("object_point", r.object_point);
+  w.put(",\"shadow_beyond_robot_m3\":%.4f",
+        std::isfinite(r.shadow_beyond_robot_m3) ? r.shadow_beyond_robot_m3 : -1.0);
+  const std::string_view mode = r.controller_ok ? ctl::to_string(r.controller.mode) : "lost";
+  w.put(",\"controller\":\"%.*s\",\"joint_age_ms\":%.3f,\"cycle_us\":%.1f",
+        static_cast<int>(mode.size()), mode.data(), ms(r.joint_age_ns),
+        static_cast<double>(r.cycle_ns) * 1e-3);
+  w.put(",\"steps_us\":{");
+  for (std::size_t i = 0; i < r.step_ns.size(); ++i) {
+    w.put("%s\"%s\":%.1f", i ? "," : "", kCycleStepNames[i],
+          static_cast<double>(r.step_ns[i]) * 1e-3);
+  }
+  w.put("},\"cameras\":[");
+  for (std::size_t i = 0; i < r.cameras.size(); ++i) {
+    const CameraCycleStatus& c = r.cameras[i];
+    w.put(
+        "%s{\"id\":%u,\"level\":%d,\"state\":\"%s\",\"age_ms\":%.3f,\"use\":\"%s\","
+        "\"rejected\":%llu,\"lost\":%llu}",
+        i ? "," : "", c.node_id, c.level, camera_state(c), ms(c.age_ns), fusion::to_string(c.use),
+        static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.lost));
+  }
+  w.put("]}");
+  return w.ok ? w.n : 0;
+}
+
+std::unique_ptr<CycleLog> CycleLog::open(const std::string& path, std::string& error) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) {
+    error = "cycle log " + path + ": open: " + std::strerror(errno);
+    return nullptr;
+  }
+  return std::unique_ptr<CycleLog>(new CycleLog(f));
+}
+
+CycleLog::~CycleLog() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void CycleLog::write(const CycleReport& r) {
+  const std::size_t n = format_cycle_json(r, std::span<char>(buffer_.data(), buffer_.size() - 1));
+  if (n == 0) {
+    ++errors_;
+    return;
+  }
+  buffer_[n] = '\n';
+  if (std::fwrite(buffer_.data(), 1, n + 1, file_) != n + 1) {
+    ++errors_;
+    return;
+  }
+  ++lines_;
+}
+
+void CycleLog::flush() {
+  std::fflush(file_);
+}
+
+}  // namespace vigil::gateway

@@ -1,0 +1,43 @@
+#pragma once
+// The per-cycle record for tools (vigil-hil, plots): one JSON object per line (JSON Lines),
+// formatted into a fixed buffer and written with one fwrite, no heap. Times are seconds on the
+// gateway's clock (CLOCK_MONOTONIC, the camera network's time base). Fields:
+//   cycle, t (limit sent), capture_t (newest frame fused; null: none), distance_m (at
+//   capture_t; null without a distance or when nothing is occupied, then no_object is true),
+//   distance_at_send_m, speed_limit (0..1, as sent), max_tool_speed_mps, state, faults,
+//   latency_ms (t - capture_t), source, source_camera, robot_point, object_point,
+//   shadow_beyond_robot_m3, controller, joint_age_ms, cycle_us, steps_us{...},
+//   cameras[{id, level, state, age_ms, use, rejected, lost}]
+#include <cstdio>
+#include <span>
+
+#include "gateway/service/gateway.hpp"
+
+namespace vigil::gateway {
+
+// Formats r into out (no terminating newline counted). Returns the length, or 0 when out is too
+// small (the line is then not written). O(cameras).
+std::size_t format_cycle_json(const CycleReport& r, std::span<char> out);
+
+class CycleLog {
+ public:
+  // Creates or truncates path. nullptr and `error` naming the path on failure. Start-up.
+  static std::unique_ptr<CycleLog> open(const std::string& path, std::string& error);
+  ~CycleLog();
+  CycleLog(const CycleLog&) = delete;
+  CycleLog& operator=(const CycleLog&) = delete;
+  // One line. A failure is counted and the log goes on. No heap.
+  void write(const CycleReport& r);
+  void flush();
+  std::uint64_t lines() const { return lines_; }
+  std::uint64_t errors() const { return errors_; }
+
+ private:
+  explicit CycleLog(std::FILE* f) : file_(f) {}
+  std::FILE* file_;
+  std::array<char, 8192> buffer_{};
+  std::uint64_t lines_ = 0;
+  std::uint64_t errors_ = 0;
+};
+
+}  // namespace vigil::gateway

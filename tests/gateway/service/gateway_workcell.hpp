@@ -1,0 +1,235 @@
+#pragma once
+// An in-process workcell for the gateway's truth tests: the simulated world (hal/sim), one
+// real camera firmware cycle per scenario camera (firmware/camera_app CameraCycle on the sim
+// frame source, at the scenario's level) sending over real loopback UDP to the real Gateway,
+// and the controller's end of the link (shared/controller) over a socketpair carrying
+// struct can_frame. One manual clock drives everything in lockstep: each step the controller
+// sends the trajectory's joints, every camera processes the frames due, the gateway runs one
+// cycle. A second world gives the ground truth at the time the limit was sent.
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware/camera_app/camera_cycle.hpp"
+#include "gateway/service/gateway.hpp"
+#include "hal/board/board_config.hpp"
+#include "hal/can/socketcan_transport.hpp"
+#include "hal/posix/manual_clock.hpp"
+#include "hal/sim/sim_frame_source.hpp"
+#include "hal/sim/world.hpp"
+#include "hal/udp/udp_link.hpp"
+#include "shared/controller/controller_end.hpp"
+#include "shared/pipeline/camera_pipeline.hpp"
+
+namespace vigil::gateway::test {
+
+inline ssm::SsmParameters test_ssm() {
+  ssm::SsmParameters p;
+  p.max_tool_speed_mps = 2.0;
+  p.reach_m = 2.0;
+  p.stopping[0] = {0.5, 0.4, 0.45};
+  p.stopping[1] = {1.0, 0.5, 0.6};
+  p.stopping_count = 2;
+  return p;
+}
+
+struct SimCamera {
+  std::unique_ptr<sim::SimFrameSource> source;
+  std::unique_ptr<pipeline::CameraPipeline> pipeline;
+  std::unique_ptr<hal::UdpLink> link;
+  std::unique_ptr<firmware::CameraCycle> cycle;
+};
+
+class GatewayWorkcell {
+ public:
+  static constexpr std::uint64_t kStartNs = 100'000'000'000;  // room for frames before t = 0
+
+  // levels: overrides the scenario's camera levels (empty: the scenario's).
+  explicit GatewayWorkcell(const std::string& scenario_path, std::vector<int> levels = {})
+      : scenario_path_(scenario_path),
+        world_(sim::load_scenario(scenario_path)),
+        truth_world_(sim::load_scenario(scenario_path)),
+        clock_(kStartNs - preroll_ns(world_)) {
+    const sim::Scenario& sc = world_.scenario();
+    const board::BoardConfig brd =
+        board::load_board(std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml");
+    GatewayConfig g;
+    g.path = scenario_path;
+    g.listen = {{127, 0, 0, 1}, 0};
+    g.cycle_s = 0.01;
+    g.workcell.monitored_volume = sc.monitored_volume;
+    g.workcell.robot_urdf = sc.robot.urdf.string();
+    g.workcell.robot_base = sc.robot.base_to_world;
+    g.ssm = test_ssm();
+    g.controller.transport = Transport::kSocketCan;
+    g.controller.device = "test-can";
+    g.controller.receive_timeout_s = 0.035;
+    g.fail_safe.recovery_s = 0.0;
+    for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
+      GatewayCamera c;
+      c.file.id = sc.cameras[i].id;
+      c.file.node_id = static_cast<std::uint16_t>(i + 1);
+      c.file.model = world_.cameras()[i];
+      c.level = i < levels.size() ? levels[i] : sc.cameras[i].level;
+      c.file.level = c.level;
+      c.capacity = brd.capacities(c.file.model.type);
+      c.max_datagram = brd.max_datagram;
+      // Level 0: the gateway learns the background from the camera's first raw frames, which
+      // show the empty cell (commissioning; the sim source renders them before t = 0).
+      c.learn_background_at_start = c.level == 0;
+      g.cameras.push_back(std::move(c));
+    }
+    int sv[2];
+    EXPECT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, sv), 0);
+    gateway_can_ = hal::SocketCanTransport::from_fd(sv[0], "test-can");
+    controller_can_ = hal::SocketCanTransport::from_fd(sv[1], "test-ctl");
+    gateway_ = std::make_unique<Gateway>(g, *gateway_can_, clock_, 0x4242);
+    for (std::size_t i = 0; i < sc.cameras.size(); ++i)
+      add_camera(i, g.cameras[i], brd);
+  }
+
+  // Level-0 cameras first send empty-cell frames for the gateway to learn from, one per frame
+  // period before t = 0 (scenario time 0 is kStartNs): the clock starts that much earlier.
+  static std::uint64_t preroll_ns(const sim::World& w) {
+    std::uint64_t longest = 0;
+    for (std::size_t i = 0; i < w.scenario().cameras.size(); ++i) {
+      if (w.scenario().cameras[i].level != 0) continue;
+      const cam::CameraModel& m = w.cameras()[i];
+      pipeline::CameraPipeline probe(m, w.robot_model(), w.scenario().monitored_volume,
+                                     pipeline::PipelineCapacity{}, {});
+      longest = std::max(longest, static_cast<std::uint64_t>(
+                                      std::llround((probe.learning_frames() + 1) * 1e9 / m.fps)));
+    }
+    return longest;
+  }
+
+  // One gateway period: the controller speaks, cameras process due frames, the gateway cycles.
+  const CycleReport& step() {
+    clock_.advance(10'000'000);
+    send_joints();
+    for (SimCamera& c : cameras_) {
+      for (int k = 0; k < 8; ++k) {
+        if (c.cycle->run_once() != firmware::CycleOutcome::kFrame) break;
+      }
+    }
+    const CycleReport& r = gateway_->cycle();
+    drain_controller();
+    return r;
+  }
+
+  // The true minimum distance robot <-> objects at clock time t.
+  double truth_at(std::uint64_t t_ns) {
+    truth_world_.set_time(scenario_time(t_ns));
+    return truth_world_.truth().min_distance_m;
+  }
+  // Seconds since scenario time 0 (negative during the pre-roll).
+  double scenario_time(std::uint64_t t_ns) const {
+    return (static_cast<double>(t_ns) - static_cast<double>(kStartNs)) * 1e-9;
+  }
+  std::uint64_t now() const { return clock_.now_ns(); }
+  const sim::Scenario& scenario() const { return world_.scenario(); }
+  Gateway& gateway() { return *gateway_; }
+  std::size_t speed_limits_received() const { return limits_; }
+  double last_override() const { return last_override_; }
+
+ private:
+  void add_camera(std::size_t i, const GatewayCamera& gc, const board::BoardConfig& brd) {
+    SimCamera c;
+    sim::SimSourceOptions so;
+    so.pacing = true;
+    so.start_ns = kStartNs;
+    so.ring_size = brd.ring_buffers;
+    // Every camera sends empty-cell frames through the pre-roll (level-0 cameras' backgrounds
+    // are learned from them at the gateway); scenario time 0 stays at kStartNs.
+    const std::uint64_t preroll = kStartNs - clock_.now_ns();
+    if (preroll > 0) {
+      so.background_frames =
+          static_cast<int>(std::ceil(static_cast<double>(preroll) * 1e-9 * gc.file.model.fps));
+      so.start_ns = kStartNs - static_cast<std::uint64_t>(
+                                   std::llround(so.background_frames * 1e9 / gc.file.model.fps));
+    }
+    c.source = std::make_unique<sim::SimFrameSource>(world_, gc.file.id, clock_, so);
+    pipeline::PipelineSettings ps;
+    ps.level = gc.level;
+    c.pipeline = std::make_unique<pipeline::CameraPipeline>(
+        c.source->camera(), world_.robot_model(), world_.scenario().monitored_volume, gc.capacity,
+        ps);
+    // The firmware's start-up: the background from frames of the empty cell.
+    hal::CaptureResult first = c.source->dequeue(0);
+    EXPECT_EQ(first.status, hal::CaptureStatus::kOk);
+    for (int k = 0; !c.pipeline->learning_done(); ++k) {
+      EXPECT_TRUE(c.source->render_background(static_cast<std::uint64_t>(k), *first.frame));
+      const hal::Frame& f = *first.frame;
+      if (f.kind == hal::FrameKind::kDepth) {
+        c.pipeline->learn(
+            pipeline::DepthFrame{f.width, f.height, f.range_m, f.confidence, f.amplitude});
+      } else {
+        c.pipeline->learn(pipeline::BayerFrame{f.width, f.height, f.bayer});
+      }
+    }
+    c.pipeline->finish_learning();
+    c.source->enqueue(*first.frame);
+    std::string error;
+    c.link = hal::UdpLink::open({{127, 0, 0, 1}, 0}, {{127, 0, 0, 1}, gateway_->local_port()},
+                                brd.max_datagram, error);
+    EXPECT_TRUE(c.link) << error;
+    firmware::CycleConfig cc;
+    cc.camera_id = gc.file.node_id;
+    cc.gateway_id = 0;
+    cc.session = static_cast<std::uint32_t>(100 + i);
+    cc.max_datagram = brd.max_datagram;
+    cc.dequeue_timeout_ns = 0;
+    cc.robot_dof = world_.robot_model().dof;
+    c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, *c.link, clock_, *c.pipeline,
+                                                      gc.capacity, cc, nullptr, 4096);
+    cameras_.push_back(std::move(c));
+  }
+
+  void send_joints() {
+    ctl::JointState js;
+    std::array<double, robot::kMaxJoints> q{};
+    const auto dof = static_cast<std::size_t>(world_.robot_model().dof);
+    world_.trajectory_joints(std::max(0.0, scenario_time(clock_.now_ns())),
+                             std::span<double>(q.data(), dof));
+    for (std::size_t k = 0; k < ctl::kJoints && k < dof; ++k)
+      js.q[k] = q[k];
+    for (const ctl::CanFrame& f : controller_tx_.joint_state(js))
+      controller_can_->send(f);
+    ctl::ControllerStatus st;
+    st.mode = ctl::ControllerMode::kRunning;
+    controller_can_->send(controller_tx_.status(st));
+  }
+
+  void drain_controller() {
+    ctl::CanFrame f;
+    while (controller_can_->receive(f, 0) == hal::CanStatus::kOk) {
+      const ctl::ControllerRx rx = controller_rx_.receive(f, clock_.now_ns());
+      if (rx.kind == ctl::ControllerRx::Kind::kSpeedLimit) {
+        ++limits_;
+        last_override_ = rx.speed_limit.override_fraction;
+      }
+    }
+  }
+
+  std::string scenario_path_;
+  sim::World world_;
+  sim::World truth_world_;
+  posix::ManualClock clock_;
+  std::unique_ptr<hal::SocketCanTransport> gateway_can_;
+  std::unique_ptr<hal::SocketCanTransport> controller_can_;
+  std::unique_ptr<Gateway> gateway_;
+  std::vector<SimCamera> cameras_;
+  ctl::ControllerTransmitter controller_tx_;
+  ctl::ControllerReceiver controller_rx_{ctl::ControllerRxConfig{}, kStartNs};
+  std::size_t limits_ = 0;
+  double last_override_ = -1.0;
+};
+
+}  // namespace vigil::gateway::test
