@@ -14,7 +14,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hal/udp/sockaddr.hpp"
+#include "hal/udp/socket_io.hpp"
 
 namespace vigil::hal {
 namespace {
@@ -25,9 +25,6 @@ std::string errno_text(int err) {
   char buf[128];
   return ::strerror_r(err, buf, sizeof buf);
 }
-
-// Control buffer for one SO_RXQ_OVFL message (a 32-bit cumulative drop counter).
-constexpr std::size_t kControlSize = CMSG_SPACE(sizeof(std::uint32_t));
 
 }  // namespace
 
@@ -128,46 +125,26 @@ LinkResult UdpLink::send(std::span<const std::byte> datagram) {
 }
 
 LinkResult UdpLink::receive(std::span<std::byte> buffer) {
-  alignas(cmsghdr) unsigned char control[kControlSize];
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    iovec iov{buffer.data(), buffer.size()};
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    // MSG_TRUNC: the return value is the datagram's real length even when it did not fit.
-    const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
-    if (n < 0) {
-      const int err = errno;
-      if (err == EINTR) continue;
-      if (err == EAGAIN) return {LinkStatus::kWouldBlock, 0};
-      ++stats_.receive_errors;
-      set_error("receive from", err);
-      return {err == ECONNREFUSED ? LinkStatus::kRefused : LinkStatus::kError, 0};
-    }
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t total = 0;  // cumulative drops of this socket, wrapping at 2^32
-        std::memcpy(&total, CMSG_DATA(c), sizeof total);
-        overflows_ += static_cast<std::uint32_t>(total - static_cast<std::uint32_t>(overflows_));
-      }
-    }
-    const auto size = static_cast<std::size_t>(n);
-    if (size > buffer.size() || (msg.msg_flags & MSG_TRUNC) != 0) {
-      ++stats_.receive_errors;
-      const int k = std::snprintf(error_, sizeof error_,
-                                  "receive from %s: %zu-byte datagram truncated to %zu bytes",
-                                  peer_text_, size, buffer.size());
-      error_len_ = k < 0 ? 0 : std::min(static_cast<std::size_t>(k), sizeof error_ - 1);
-      return {LinkStatus::kTooLarge, buffer.size()};
-    }
-    ++stats_.received;
-    return {LinkStatus::kOk, size};
+  bool truncated = false;
+  const long n = detail::receive_datagram(fd_, buffer, nullptr, overflows_, truncated);
+  if (n < 0) {
+    const int err = static_cast<int>(-n);
+    if (err == EAGAIN) return {LinkStatus::kWouldBlock, 0};
+    ++stats_.receive_errors;
+    set_error("receive from", err);
+    return {err == ECONNREFUSED ? LinkStatus::kRefused : LinkStatus::kError, 0};
   }
-  ++stats_.receive_errors;
-  set_error("receive from", EINTR);
-  return {LinkStatus::kError, 0};
+  const auto size = static_cast<std::size_t>(n);
+  if (truncated) {
+    ++stats_.receive_errors;
+    const int k = std::snprintf(error_, sizeof error_,
+                                "receive from %s: %zu-byte datagram truncated to %zu bytes",
+                                peer_text_, size, buffer.size());
+    error_len_ = k < 0 ? 0 : std::min(static_cast<std::size_t>(k), sizeof error_ - 1);
+    return {LinkStatus::kTooLarge, buffer.size()};
+  }
+  ++stats_.received;
+  return {LinkStatus::kOk, size};
 }
 
 bool UdpLink::set_send_buffer(std::size_t bytes, std::string& error) {

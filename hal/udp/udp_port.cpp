@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hal/udp/sockaddr.hpp"
+#include "hal/udp/socket_io.hpp"
 #include "hal/udp/udp_link.hpp"
 
 namespace vigil::hal {
@@ -20,8 +20,6 @@ std::string errno_text(int err) {
   char buf[128];
   return ::strerror_r(err, buf, sizeof buf);
 }
-
-constexpr std::size_t kControlSize = CMSG_SPACE(sizeof(std::uint32_t));
 
 }  // namespace
 
@@ -65,44 +63,22 @@ void UdpPort::set_error(const char* op, const UdpEndpoint& peer, int err) {
 }
 
 LinkResult UdpPort::receive_from(std::span<std::byte> buffer, UdpEndpoint& from) {
-  alignas(cmsghdr) unsigned char control[kControlSize];
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    sockaddr_in src{};
-    iovec iov{buffer.data(), buffer.size()};
-    msghdr msg{};
-    msg.msg_name = &src;
-    msg.msg_namelen = sizeof src;
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
-    if (n < 0) {
-      const int err = errno;
-      if (err == EINTR) continue;
-      if (err == EAGAIN) return {LinkStatus::kWouldBlock, 0};
-      ++stats_.receive_errors;
-      set_error("receive on", {}, err);
-      return {LinkStatus::kError, 0};
-    }
-    from = detail::from_sockaddr(src);
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t total = 0;
-        std::memcpy(&total, CMSG_DATA(c), sizeof total);
-        overflows_ += static_cast<std::uint32_t>(total - static_cast<std::uint32_t>(overflows_));
-      }
-    }
-    const auto size = static_cast<std::size_t>(n);
-    if (size > buffer.size() || (msg.msg_flags & MSG_TRUNC) != 0) {
-      ++stats_.receive_errors;
-      return {LinkStatus::kTooLarge, buffer.size()};
-    }
-    ++stats_.received;
-    return {LinkStatus::kOk, size};
+  sockaddr_in src{};
+  bool truncated = false;
+  const long n = detail::receive_datagram(fd_, buffer, &src, overflows_, truncated);
+  if (n < 0) {
+    if (-n == EAGAIN) return {LinkStatus::kWouldBlock, 0};
+    ++stats_.receive_errors;
+    set_error("receive on", {}, static_cast<int>(-n));
+    return {LinkStatus::kError, 0};
   }
-  ++stats_.receive_errors;
-  return {LinkStatus::kError, 0};
+  from = detail::from_sockaddr(src);
+  if (truncated) {
+    ++stats_.receive_errors;
+    return {LinkStatus::kTooLarge, buffer.size()};
+  }
+  ++stats_.received;
+  return {LinkStatus::kOk, static_cast<std::size_t>(n)};
 }
 
 LinkResult UdpPort::send_to(std::span<const std::byte> datagram, const UdpEndpoint& to) {
