@@ -587,16 +587,20 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
     const ImageView<float> rr(width, height, robot_range);
     const RobotRenderStats rs = renderer.render(geometry, 0.0f, rr);
     if (!rs.ok) degraded = true;
+    // The classification also writes the robot mask (1 where the robot is rendered).
+    const ImageView<std::uint8_t> mask(width, height, robot_mask);
     const RobotClassifyStats cs =
         depth ? classify_robot_depth(cls, range_view(df),
                                      df->amplitude.size() == pixel_count
                                          ? ImageView<const float>(width, height, df->amplitude)
                                          : ImageView<const float>{},
-                                     rr)
-              : classify_robot_colour(cls, rr);
-    if (!cs.ok) degraded = true;
-    for (std::size_t i = 0; i < pixel_count; ++i) {
-      robot_mask[i] = std::isfinite(robot_range[i]) ? 1 : 0;
+                                     rr, {}, mask)
+              : classify_robot_colour(cls, rr, mask);
+    if (!cs.ok) {  // refused: nothing written
+      degraded = true;
+      for (std::size_t i = 0; i < pixel_count; ++i) {
+        robot_mask[i] = std::isfinite(robot_range[i]) ? 1 : 0;
+      }
     }
     timer.lap(Stage::kVirtualRobot);
   }

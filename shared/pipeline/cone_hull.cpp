@@ -25,6 +25,87 @@ bool has_distortion(const cam::Intrinsics& k) {
   return k.k1 != 0.0 || k.k2 != 0.0 || k.p1 != 0.0 || k.p2 != 0.0 || k.k3 != 0.0;
 }
 
+// Pixel coordinates are within the image (< 65536), doubled and differenced: 64-bit products
+// are exact.
+std::int64_t cross_px(const geo::Pixel& o, const geo::Pixel& a, const geo::Pixel& b) {
+  return (std::int64_t{a.x} - o.x) * (std::int64_t{b.y} - o.y) -
+         (std::int64_t{a.y} - o.y) * (std::int64_t{b.x} - o.x);
+}
+
+// True when c is what hull2d returns for its own corners: at least 3 corners, counter-clockwise
+// with strict left turns, starting at the (x, y)-smallest corner, x rising then falling once
+// (with all turns strictly left, that makes a simple convex polygon winding once). O(n).
+bool hull2d_polygon(std::span<const geo::Pixel> c) {
+  const std::size_t n = c.size();
+  if (n < 3) return false;
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(c[0].x < c[i].x || (c[0].x == c[i].x && c[0].y < c[i].y))) return false;
+  int direction_changes = 0;
+  bool rising = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const geo::Pixel& a = c[i];
+    const geo::Pixel& b = c[(i + 1) % n];
+    if (cross_px(a, b, c[(i + 2) % n]) <= 0) return false;
+    if (rising && b.x < a.x) {
+      rising = false;
+      ++direction_changes;
+    } else if (!rising && b.x > a.x) {
+      return false;
+    }
+  }
+  return direction_changes == 1;
+}
+
+// Direction class of an edge vector for angles in (-pi/2, 3pi/2], the range a counter-clockwise
+// walk from a polygon's (x, y)-smallest corner sweeps: 0 for (-pi/2, pi/2], 1 for the rest.
+int half_of(std::int64_t dx, std::int64_t dy) {
+  return (dx > 0 || (dx == 0 && dy > 0)) ? 0 : 1;
+}
+
+// True when edge direction a comes before b in that sweep (a strictly smaller angle).
+bool before(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by) {
+  const int ha = half_of(ax, ay), hb = half_of(bx, by);
+  if (ha != hb) return ha < hb;
+  return ax * by - ay * bx > 0;
+}
+
+// Minkowski sum of the convex polygon c (doubled: 2c) with the square [-1, 1]^2 by merging the
+// edge sequences of both (each sorted by angle from the (x, y)-smallest corner): the result is
+// exactly hull2d of the 4n corners 2p + (+-1, +-1) (same strictly convex corners, counter-
+// clockwise, from the (x, y)-smallest; parallel edges merge, so no collinear corner). c must
+// pass hull2d_polygon(). out holds n + 4. O(n).
+std::size_t footprint_sum(std::span<const geo::Pixel> c, std::span<geo::Pixel> out) {
+  static constexpr std::array<geo::Pixel, 4> kSquare{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
+  const std::size_t n = c.size();
+  std::size_t i = 0, j = 0, k = 0;
+  while (i < n || j < 4) {
+    const geo::Pixel& p = c[i % n];
+    const geo::Pixel& s = kSquare[j % 4];
+    out[k++] = {2 * p.x + s.x, 2 * p.y + s.y};
+    if (i == n) {
+      ++j;
+      continue;
+    }
+    if (j == 4) {
+      ++i;
+      continue;
+    }
+    const geo::Pixel& p1 = c[(i + 1) % n];
+    const geo::Pixel& s1 = kSquare[(j + 1) % 4];
+    const std::int64_t ex = 2 * (std::int64_t{p1.x} - p.x), ey = 2 * (std::int64_t{p1.y} - p.y);
+    const std::int64_t sx = std::int64_t{s1.x} - s.x, sy = std::int64_t{s1.y} - s.y;
+    if (before(ex, ey, sx, sy)) {
+      ++i;
+    } else if (before(sx, sy, ex, ey)) {
+      ++j;
+    } else {  // parallel and same direction: one edge of the sum
+      ++i;
+      ++j;
+    }
+  }
+  return k;
+}
+
 }  // namespace
 
 double cone_start_range(float min_range_m, double surface_margin_m) {
@@ -293,17 +374,25 @@ std::size_t ConeHullBuilder::map_polygon(std::span<const geo::Pixel> doubled) {
 
 ConeResult ConeHullBuilder::build_polygon(std::span<const geo::Pixel> corners, double start_range_m,
                                           geo::Polytope& out) {
-  // Footprint polygon: Minkowski sum with the pixel square, exact in doubled coordinates.
-  std::size_t n = 0;
-  for (const geo::Pixel& p : corners) {
-    for (int c = 0; c < 4; ++c) {
-      const int sx = (c == 1 || c == 2) ? 1 : -1;
-      const int sy = c >= 2 ? 1 : -1;
-      expand_in_[n++] = {2 * p.x + sx, 2 * p.y + sy};
+  // Footprint polygon: Minkowski sum with the pixel square, exact in doubled coordinates. A
+  // silhouette as hull2d gives it (the usual input) is summed by merging edges in O(n); any
+  // other pixel set (degenerate silhouettes of 1 or 2 corners, arbitrary input) through hull2d
+  // of its 4n footprint corners. Both give the same polygon for the same input.
+  std::size_t e = 0;
+  if (hull2d_polygon(corners)) {
+    e = footprint_sum(corners, expand_out_);
+  } else {
+    std::size_t n = 0;
+    for (const geo::Pixel& p : corners) {
+      for (int c = 0; c < 4; ++c) {
+        const int sx = (c == 1 || c == 2) ? 1 : -1;
+        const int sy = c >= 2 ? 1 : -1;
+        expand_in_[n++] = {2 * p.x + sx, 2 * p.y + sy};
+      }
     }
+    e = geo::hull2d(std::span<geo::Pixel>(expand_in_.data(), n),
+                    std::span<geo::Pixel>(expand_out_.data(), n + 1));
   }
-  const std::size_t e = geo::hull2d(std::span<geo::Pixel>(expand_in_.data(), n),
-                                    std::span<geo::Pixel>(expand_out_.data(), n + 1));
   const std::size_t m =
       e >= 3 ? map_polygon(std::span<const geo::Pixel>(expand_out_.data(), e)) : 0;
   if (m < 3) return safe_state(ConeStatus::kBadInput, out);

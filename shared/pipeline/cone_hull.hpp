@@ -8,10 +8,12 @@
 //     the gateway from level-2 pixels or level-3 points projected back to pixels, computed the
 //     same way). More than max_hull_vertices corners: the bounding box corners instead (a
 //     superset, flagged), exactly as A.b does, so every path gives the same polygon.
-//  2. Footprints: the Minkowski sum with the pixel square [-0.5, 0.5]^2 (hull2d of the corners
-//     +-0.5 in doubled integer coordinates: exact; at most corners + 4 vertices, always a proper
-//     polygon, also for 1 pixel, a row or a column). It covers every light path of every pixel
-//     of the silhouette, including its sub-pixel rays.
+//  2. Footprints: the Minkowski sum with the pixel square [-0.5, 0.5]^2 (in doubled integer
+//     coordinates: exact; the convex hull of the corners +-0.5, computed in O(corners) by merging
+//     the edges of a hull2d silhouette with the square's, else by hull2d of the 4 x corners
+//     points; at most corners + 4 vertices, always a proper polygon, also for 1 pixel, a row or
+//     a column). It covers every light path of every pixel of the silhouette, including its
+//     sub-pixel rays.
 //  3. Rays: the polygon's corners mapped to camera rays (ray_camera, normalised to z = 1). Without
 //     lens distortion this map is affine: the polygon of mapped corners is exactly the image of
 //     the footprint polygon. With distortion the footprint's edges map to curves; the bound:

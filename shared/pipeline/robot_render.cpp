@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -80,11 +81,11 @@ Prepared prepare_box(const geo::Vec3& o, const geo::Box& box, const geo::Vec3& h
   return p;
 }
 
-double hit_sphere(const Prepared& p, const geo::Vec3& d) {
+[[gnu::always_inline]] inline double hit_sphere(const Prepared& p, const geo::Vec3& d) {
   return p.inside ? 0.0 : sphere_entry(p.w.dot(d), p.c_a);
 }
 
-double hit_capsule(const Prepared& p, const geo::Vec3& d) {
+[[gnu::always_inline]] inline double hit_capsule(const Prepared& p, const geo::Vec3& d) {
   if (p.inside) return 0.0;
   const double wd = p.w.dot(d);
   const double du = p.u.dot(d);
@@ -105,7 +106,7 @@ double hit_capsule(const Prepared& p, const geo::Vec3& d) {
   return std::min(sphere_entry(wd, p.c_a), sphere_entry(wd - p.length * du, p.c_b));
 }
 
-double hit_box(const Prepared& p, const geo::Vec3& d) {
+[[gnu::always_inline]] inline double hit_box(const Prepared& p, const geo::Vec3& d) {
   if (p.inside) return 0.0;
   const geo::Vec3 dl = p.to_local * d;
   double t_near = 0.0;  // the origin is outside: entries before it do not count
@@ -138,14 +139,18 @@ double hit(const Prepared& p, const geo::Vec3& d) {
   return kInf;
 }
 
-// Z-buffer update of one primitive over the rectangle [x0, x1] x [y0, y1]; the kind is a template
-// argument so that the per-pixel loop has no dispatch. Returns the pixels that became robot.
-template <double (*Hit)(const Prepared&, const geo::Vec3&)>
-std::uint32_t cast(const Prepared& p, float near, int x0, int y0, int x1, int y1, int width,
+// Z-buffer update of one primitive over its row spans (spans(y, x0, x1): false for a row it
+// misses); the kind is a template argument so that the per-pixel loop has no dispatch. Returns
+// the pixels that became robot; tested counts the ray tests' pixels.
+template <double (*Hit)(const Prepared&, const geo::Vec3&), class Spans>
+std::uint32_t cast(const Prepared& p, float near, int y0, int y1, const Spans& spans, int width,
                    std::span<const geo::Vec3> rays, std::span<float> range,
-                   std::span<std::uint16_t> prim, std::uint16_t id) {
+                   std::span<std::uint16_t> prim, std::uint16_t id, std::uint64_t& tested) {
   std::uint32_t added = 0;
   for (int y = y0; y <= y1; ++y) {
+    int x0 = 0, x1 = -1;
+    if (!spans(y, x0, x1)) continue;
+    tested += static_cast<std::uint64_t>(x1 - x0 + 1);
     const std::size_t base = static_cast<std::size_t>(y) * width;
     for (int x = x0; x <= x1; ++x) {
       const std::size_t i = base + x;
@@ -195,19 +200,6 @@ void extend(UvBounds& b, double u, double v) {
   b.v1 = std::max(b.v1, v);
 }
 
-// Bounds of the convex hull of two sets from theirs: the union when both lie wholly in front,
-// empty when both lie wholly behind the camera plane, and otherwise the hull may cross the plane
-// (one end in front, one behind): every pixel.
-UvBounds hull_bounds(const UvBounds& a, const UvBounds& b) {
-  if (a.state == UvBounds::kEmpty && b.state == UvBounds::kEmpty) return a;
-  if (a.state != UvBounds::kBounded || b.state != UvBounds::kBounded)
-    return UvBounds{UvBounds::kFull};
-  UvBounds u = a;
-  extend(u, b.u0, b.v0);
-  extend(u, b.u1, b.v1);
-  return u;
-}
-
 // The convex hull of 8 points: its projection is the hull of theirs when all are in front.
 UvBounds corner_bounds(const std::array<geo::Vec3, 8>& corners) {
   UvBounds b;
@@ -242,6 +234,160 @@ UvBounds sphere_bounds(const geo::Vec3& c, double r) {
   b.v0 = (c.y() * c.z() - rv) / den;
   b.v1 = (c.y() * c.z() + rv) / den;
   return b;
+}
+
+// A convex polygon in the normalised image plane that contains a primitive's projection (its
+// corners in any order of a convex polygon; 1 or 2 corners for a degenerate one), or kEmpty /
+// kFull as UvBounds. Tighter than the bounding rectangle for the slanted links of an arm.
+constexpr std::size_t kMaxRegionCorners = 16;
+struct UvRegion {
+  UvBounds::State state = UvBounds::kEmpty;
+  std::size_t n = 0;
+  std::array<geo::Vec2, kMaxRegionCorners> p;
+};
+
+// Rounding of the region's corners and of the row / span arithmetic is absorbed by widening
+// every interval by this much relative to its magnitude (~1e-7 pixel at a pixel pitch of
+// 1e-2): more pixels may be tested, never fewer.
+constexpr double kUvPad = 1e-9;
+double pad(double v) {
+  return kUvPad * std::max(1.0, std::abs(v));
+}
+
+UvRegion full_region() {
+  UvRegion g;
+  g.state = UvBounds::kFull;
+  return g;
+}
+
+// A sphere wholly in front: the octagon of its projection's supporting lines in 8 directions
+// (a, b) at 45 degrees, a u + b v <= t with t the larger root of the tangent-plane condition
+// (a c_x + b c_y - t c_z)^2 = r^2 (a^2 + b^2 + t^2) (for (1, 0) that is sphere_bounds' u1).
+// Consecutive directions have cross product 1, so corner k is the intersection of lines k, k+1.
+UvRegion sphere_octagon(const geo::Vec3& c, double r) {
+  const UvBounds b = sphere_bounds(c, r);
+  UvRegion g;
+  g.state = b.state;
+  if (b.state != UvBounds::kBounded) return g;
+  static constexpr std::array<std::array<double, 2>, 8> kDir{
+      {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}}};
+  const double den = c.z() * c.z() - r * r;
+  std::array<double, 8> t;
+  for (std::size_t k = 0; k < 8; ++k) {
+    const double a = kDir[k][0], bb = kDir[k][1];
+    const double s = a * c.x() + bb * c.y();
+    t[k] = (s * c.z() + r * std::sqrt(s * s + (a * a + bb * bb) * den)) / den;
+  }
+  for (std::size_t k = 0; k < 8; ++k) {
+    const std::size_t l = (k + 1) % 8;
+    const double u = t[k] * kDir[l][1] - kDir[k][1] * t[l];
+    const double v = kDir[k][0] * t[l] - t[k] * kDir[l][0];
+    g.p[k] = geo::Vec2(u, v);
+    if (!g.p[k].allFinite()) return full_region();
+  }
+  g.n = 8;
+  return g;
+}
+
+// Convex hull of g's corners in place (monotone chain; collinear corners dropped). O(n^2) for
+// n <= kMaxRegionCorners (insertion sort), no heap.
+void hull_in_place(UvRegion& g) {
+  std::array<geo::Vec2, kMaxRegionCorners> q = g.p;
+  const std::size_t n = g.n;
+  const auto less = [](const geo::Vec2& a, const geo::Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  };
+  for (std::size_t i = 1; i < n; ++i)
+    for (std::size_t j = i; j > 0 && less(q[j], q[j - 1]); --j)
+      std::swap(q[j], q[j - 1]);
+  const auto turn = [](const geo::Vec2& o, const geo::Vec2& a, const geo::Vec2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::array<geo::Vec2, 2 * kMaxRegionCorners + 1> h;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], q[i]) <= 0.0)
+      --k;
+    h[k++] = q[i];
+  }
+  const std::size_t lower = k + 1;
+  for (std::size_t i = n - 1; i-- > 0;) {
+    while (k >= lower && turn(h[k - 2], h[k - 1], q[i]) <= 0.0)
+      --k;
+    h[k++] = q[i];
+  }
+  if (k > 1) --k;  // the last corner repeats the first
+  g.n = std::min(k, kMaxRegionCorners);
+  std::copy(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(g.n), g.p.begin());
+}
+
+// A capsule is the convex hull of its end spheres, and so is its projection: the hull of the
+// two octagons. One end behind the camera plane and one in front: every pixel
+// (the hull may cross the camera plane).
+UvRegion capsule_region(const geo::Vec3& a, const geo::Vec3& b, double r) {
+  const UvRegion ga = sphere_octagon(a, r), gb = sphere_octagon(b, r);
+  if (ga.state == UvBounds::kEmpty && gb.state == UvBounds::kEmpty) return ga;
+  if (ga.state != UvBounds::kBounded || gb.state != UvBounds::kBounded) return full_region();
+  UvRegion g = ga;
+  std::copy(gb.p.begin(), gb.p.begin() + 8, g.p.begin() + 8);
+  g.n = 16;
+  hull_in_place(g);
+  return g;
+}
+
+// A box wholly in front: the hull of its projected corners (exact).
+UvRegion corner_region(const std::array<geo::Vec3, 8>& corners) {
+  const UvBounds b = corner_bounds(corners);
+  UvRegion g;
+  g.state = b.state;
+  if (b.state != UvBounds::kBounded) return g;
+  for (std::size_t i = 0; i < 8; ++i)
+    g.p[i] = geo::Vec2(corners[i].x() / corners[i].z(), corners[i].y() / corners[i].z());
+  g.n = 8;
+  hull_in_place(g);
+  return g;
+}
+
+// The region's bounding rectangle, padded.
+UvBounds bounds_of(const UvRegion& g) {
+  UvBounds b;
+  b.state = g.state;
+  if (g.state != UvBounds::kBounded) return b;
+  for (std::size_t i = 0; i < g.n; ++i)
+    extend(b, g.p[i].x(), g.p[i].y());
+  b.u0 -= pad(b.u0);
+  b.u1 += pad(b.u1);
+  b.v0 -= pad(b.v0);
+  b.v1 += pad(b.v1);
+  return b;
+}
+
+// The u extent of the convex region within the band va <= v <= vb, padded; false when they do
+// not meet. Over each edge clipped to the band the extent is at the clipped ends. O(corners).
+bool band_extent(const UvRegion& g, double va, double vb, double& ulo, double& uhi) {
+  va -= pad(va);
+  vb += pad(vb);
+  ulo = kInf;
+  uhi = -kInf;
+  for (std::size_t i = 0; i < g.n; ++i) {
+    const geo::Vec2& p = g.p[i];
+    const geo::Vec2& q = g.p[(i + 1) % g.n];
+    const double lo = std::max(va, std::min(p.y(), q.y()));
+    const double hi = std::min(vb, std::max(p.y(), q.y()));
+    if (lo > hi) continue;
+    double u_lo = p.x(), u_hi = q.x();
+    if (p.y() != q.y()) {
+      const double slope = (q.x() - p.x()) / (q.y() - p.y());
+      u_lo = p.x() + (lo - p.y()) * slope;
+      u_hi = p.x() + (hi - p.y()) * slope;
+    }
+    ulo = std::min({ulo, u_lo, u_hi});
+    uhi = std::max({uhi, u_lo, u_hi});
+  }
+  if (!(ulo <= uhi)) return false;
+  ulo -= pad(ulo);
+  uhi += pad(uhi);
+  return true;
 }
 
 }  // namespace
@@ -323,6 +469,8 @@ RobotRenderer::RobotRenderer(const cam::CameraModel& camera, double cover_px) {
   }
   if (!std::isfinite(max_corner) || !(max_corner > 0.0))
     throw std::invalid_argument("RobotRenderer: camera model gives no pixel footprint");
+  cols_monotone_ = std::is_sorted(col_u_lo_.begin(), col_u_lo_.end()) &&
+                   std::is_sorted(col_u_hi_.begin(), col_u_hi_.end());
   pitch_rad_ = max_corner / std::sqrt(0.5);
   cover_rad_ = std::min(cover_px * pitch_rad_, 1.5);  // well below a right angle
   sin_cover_ = std::sin(cover_rad_);
@@ -368,7 +516,8 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
   // already nearer than all of a primitive skips its ray test.
   struct Item {
     Prepared p;
-    Rect r;
+    UvRegion region;
+    Rect r;  // the region's bounding rectangle (pixels)
     float near = 0.0f;
     std::uint16_t id = 0;
   };
@@ -378,7 +527,7 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
   for (int k = 0; k < g.count; ++k) {
     const robot::WorldPrimitive& w = g.primitives[static_cast<std::size_t>(k)];
     Prepared p;
-    UvBounds uv{UvBounds::kEmpty};
+    UvRegion uv;
     double near = 0.0;  // a lower bound of the range of every point of the grown primitive
     bool valid = true;
     switch (w.kind) {
@@ -389,7 +538,7 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
         const double r0 = s.radius + inflate;
         const double r = r0 + ((s.center - origin_).norm() + r0) * sin_cover_;
         p = prepare_sphere(origin_, s.center, r);
-        uv = sphere_bounds(world_to_camera_ * s.center, r);
+        uv = sphere_octagon(world_to_camera_ * s.center, r);
         near = (s.center - origin_).norm() - r;
         break;
       }
@@ -401,9 +550,7 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
         const double far = std::max((c.a - origin_).norm(), (c.b - origin_).norm()) + r0;
         const double r = r0 + far * sin_cover_;
         p = prepare_capsule(origin_, c.a, c.b, r);
-        // The capsule is the convex hull of its end spheres, and so is its projection.
-        uv = hull_bounds(sphere_bounds(world_to_camera_ * c.a, r),
-                         sphere_bounds(world_to_camera_ * c.b, r));
+        uv = capsule_region(world_to_camera_ * c.a, world_to_camera_ * c.b, r);
         near = (p.w - std::clamp(p.wu, 0.0, p.length) * p.u).norm() - r;
         break;
       }
@@ -425,7 +572,7 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
         const geo::Pose box_to_camera = world_to_camera_ * b.pose;
         for (geo::Vec3& l : corners)
           l = box_to_camera * l;
-        uv = corner_bounds(corners);
+        uv = corner_region(corners);
         near = (b.pose.translation() - origin_).norm() - half.norm();
         break;
       }
@@ -438,11 +585,11 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
     }
     ++st.primitives;
     st.full_image_primitives += uv.state == UvBounds::kFull;
-    const Rect r = rect_of(uv);
+    const Rect r = rect_of(bounds_of(uv));
     if (r.x1 < r.x0 || r.y1 < r.y0) continue;
     // Rounded down to float, so that it stays a lower bound.
     const float nf = static_cast<float>(std::max(near, 0.0) * (1.0 - 1e-6));
-    items[n++] = {p, r, nf, static_cast<std::uint16_t>(k)};
+    items[n++] = {p, uv, r, nf, static_cast<std::uint16_t>(k)};
   }
   std::sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(n),
             [](const Item& a, const Item& b) { return a.near < b.near; });
@@ -451,20 +598,37 @@ RobotRenderStats RobotRenderer::render(const robot::RobotGeometry& g, float infl
   for (std::size_t j = 0; j < n; ++j) {
     const Item& it = items[j];
     const Rect& r = it.r;
-    st.pixels_tested +=
-        static_cast<std::uint64_t>(r.x1 - r.x0 + 1) * static_cast<std::uint64_t>(r.y1 - r.y0 + 1);
+    // Per row: the columns whose rays can lie in the region within the row's band of v. With
+    // monotone column extents (any usual lens) they are found by binary search inside the
+    // rectangle; otherwise the rectangle's columns.
+    const auto spans = [&](int y, int& x0, int& x1) {
+      x0 = r.x0;
+      x1 = r.x1;
+      if (it.region.state != UvBounds::kBounded) return true;
+      const std::size_t ys = static_cast<std::size_t>(y);
+      double ulo = 0.0, uhi = 0.0;
+      if (!band_extent(it.region, row_v_lo_[ys], row_v_hi_[ys], ulo, uhi)) return false;
+      if (!cols_monotone_) return true;
+      const auto lo_begin = col_u_lo_.begin() + r.x0, lo_end = col_u_lo_.begin() + r.x1 + 1;
+      const auto hi_begin = col_u_hi_.begin() + r.x0, hi_end = col_u_hi_.begin() + r.x1 + 1;
+      // First column reaching ulo, last column starting at or before uhi.
+      x0 = r.x0 + static_cast<int>(std::lower_bound(hi_begin, hi_end, ulo) - hi_begin);
+      x1 = r.x0 + static_cast<int>(std::upper_bound(lo_begin, lo_end, uhi) - lo_begin) - 1;
+      return x0 <= x1;
+    };
+    std::uint64_t& tested = st.pixels_tested;
     switch (it.p.kind) {
       case robot::PrimitiveKind::kSphere:
-        st.robot_pixels += cast<hit_sphere>(it.p, it.near, r.x0, r.y0, r.x1, r.y1, width_, rays_,
-                                            robot_range.pixels, prim, it.id);
+        st.robot_pixels += cast<hit_sphere>(it.p, it.near, r.y0, r.y1, spans, width_, rays_,
+                                            robot_range.pixels, prim, it.id, tested);
         break;
       case robot::PrimitiveKind::kCapsule:
-        st.robot_pixels += cast<hit_capsule>(it.p, it.near, r.x0, r.y0, r.x1, r.y1, width_, rays_,
-                                             robot_range.pixels, prim, it.id);
+        st.robot_pixels += cast<hit_capsule>(it.p, it.near, r.y0, r.y1, spans, width_, rays_,
+                                             robot_range.pixels, prim, it.id, tested);
         break;
       case robot::PrimitiveKind::kBox:
-        st.robot_pixels += cast<hit_box>(it.p, it.near, r.x0, r.y0, r.x1, r.y1, width_, rays_,
-                                         robot_range.pixels, prim, it.id);
+        st.robot_pixels += cast<hit_box>(it.p, it.near, r.y0, r.y1, spans, width_, rays_,
+                                         robot_range.pixels, prim, it.id, tested);
         break;
     }
   }
@@ -482,81 +646,233 @@ bool params_ok(const RobotClassifyParams& p) {
 
 }  // namespace
 
-RobotClassifyStats classify_robot_depth(ImageView<std::uint8_t> classes,
-                                        ImageView<const float> range,
-                                        ImageView<const float> amplitude,
-                                        ImageView<const float> robot_range,
-                                        const RobotClassifyParams& params) {
-  RobotClassifyStats st;
-  const int w = classes.width, h = classes.height;
-  const bool with_amplitude =
-      amplitude.width != 0 || amplitude.height != 0 || !amplitude.pixels.empty();
-  if (!classes.well_formed() || !range.same_shape(w, h) || !robot_range.same_shape(w, h) ||
-      (with_amplitude && !amplitude.same_shape(w, h)) || !params_ok(params))
-    return st;
-  const float k_sigma = params.k_sigma;
-  const float sigma1 = params.sigma_at_unit_amplitude_m;
-  const float lo = params.min_tolerance_m, hi = params.max_tolerance_m;
-  const std::size_t n = classes.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint8_t& c = classes.pixels[i];
-    const float rr = robot_range.pixels[i];
-    const bool rendered = rr < kInfF;
-    if (c == kForeground) {
-      if (rendered) {
-        float tol = hi;  // no usable amplitude: the widest tolerance
-        if (!with_amplitude) {
-          tol = std::clamp(k_sigma * sigma1, lo, hi);
-        } else if (const float a = amplitude.pixels[i]; a > 0.0f) {
-          tol = std::clamp(k_sigma * sigma1 / std::min(a, 1.0f), lo, hi);
-        }
-        if (range.pixels[i] >= rr - tol) {  // NaN range: stays unknown
-          c = kRobot;
-          ++st.robot_foreground;
-        } else {
-          ++st.in_front_of_robot;
-        }
-      }
-    } else if (c == kInvalid && rendered) {
-      c = kRobot;
-      ++st.robot_invalid;
+namespace {
+
+constexpr std::uint64_t kByteLanes = 0x0101010101010101ull;
+
+// Sum of the 8 byte lanes of acc (each <= 255).
+std::uint64_t lane_sum(std::uint64_t acc) {
+  const std::uint64_t pairs = (acc & 0x00FF00FF00FF00FFull) + ((acc >> 8) & 0x00FF00FF00FF00FFull);
+  return (pairs * 0x0001000100010001ull) >> 48;
+}
+
+struct ClassCounts {
+  std::uint32_t foreground = 0, invalid = 0, robot = 0;
+};
+
+// The classes' counts over an image, exact. A segmentation image holds 0..3: bit 0 is set for
+// kForeground and kRobot, bit 1 for kInvalid and kRobot, both for kRobot; their bit planes are
+// summed 8 pixels at a time in byte lanes (flushed before a lane can overflow). An image with
+// any other byte value is counted byte by byte. O(pixels / 8), no heap.
+ClassCounts count_classes(const std::uint8_t* c, std::size_t n) {
+  static_assert(kForeground == 1 && kInvalid == 2 && kRobot == 3);
+  std::uint64_t a0 = 0, a1 = 0, a3 = 0, other = 0, s0 = 0, s1 = 0, s3 = 0;
+  std::size_t i = 0;
+  int pending = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, c + i, 8);
+    other |= w;
+    const std::uint64_t b0 = w & kByteLanes, b1 = (w >> 1) & kByteLanes;
+    a0 += b0;
+    a1 += b1;
+    a3 += b0 & b1;
+    if (++pending == 255) {
+      s0 += lane_sum(a0);
+      s1 += lane_sum(a1);
+      s3 += lane_sum(a3);
+      a0 = a1 = a3 = 0;
+      pending = 0;
     }
-    st.robot += c == kRobot;
-    st.unknown += c == kForeground;
-    st.invalid += c == kInvalid;
   }
+  s0 += lane_sum(a0);
+  s1 += lane_sum(a1);
+  s3 += lane_sum(a3);
+  for (; i < n; ++i) {
+    other |= c[i];
+    s0 += c[i] & 1u;
+    s1 += (c[i] >> 1) & 1u;
+    s3 += c[i] & (c[i] >> 1) & 1u;
+  }
+  ClassCounts k;
+  if ((other & ~(3 * kByteLanes)) != 0) {
+    for (i = 0; i < n; ++i) {
+      k.foreground += c[i] == kForeground;
+      k.invalid += c[i] == kInvalid;
+      k.robot += c[i] == kRobot;
+    }
+    return k;
+  }
+  k.foreground = static_cast<std::uint32_t>(s0 - s3);
+  k.invalid = static_cast<std::uint32_t>(s1 - s3);
+  k.robot = static_cast<std::uint32_t>(s3);
+  return k;
+}
+
+// True when none of p[0..3] is rendered: each is +inf (or NaN), every exponent bit set.
+bool none_rendered4(const float* p) {
+  constexpr std::uint64_t kExponents = 0x7F8000007F800000ull;
+  std::uint64_t a, b;
+  std::memcpy(&a, p, 8);
+  std::memcpy(&b, p + 2, 8);
+  return (a & b & kExponents) == kExponents;
+}
+
+// First and last rendered pixel (range < +inf) of a row of robot ranges; false when none.
+// O(width / 4) for a row without robot, plus the pixels outside the span.
+bool rendered_span(const float* row, int w, int& x0, int& x1) {
+  int x = 0;
+  while (x + 4 <= w && none_rendered4(row + x))
+    x += 4;
+  while (x < w && !(row[x] < kInfF))
+    ++x;
+  if (x >= w) return false;
+  x0 = x;
+  int end = w;
+  while (end - 4 > x0 && none_rendered4(row + end - 4))
+    end -= 4;
+  while (!(row[end - 1] < kInfF))  // stops at x0 at the latest
+    --end;
+  x1 = end - 1;
+  return true;
+}
+
+// The robot mask row: 1 on the rendered pixels of [x0, x1], 0 elsewhere.
+void mask_row(std::uint8_t* mask, const float* rr, int w, int x0, int x1) {
+  std::fill(mask, mask + w, std::uint8_t{0});
+  for (int x = x0; x <= x1; ++x)
+    mask[x] = rr[x] < kInfF ? 1 : 0;
+}
+
+bool has_view(ImageView<std::uint8_t> v) {
+  return v.width != 0 || v.height != 0 || !v.pixels.empty();
+}
+
+// classify_robot_depth past the checks. Only the rendered span of each row is visited (a row
+// without robot costs a quarter of its pixels' loads); the counts of the untouched pixels come
+// from count_classes(). kAmplitude: amplitude points to the amplitude image (else the fixed
+// tolerance).
+template <bool kAmplitude>
+RobotClassifyStats classify_depth_pixels(int w, int h, std::uint8_t* classes, const float* range,
+                                         const float* amplitude, const float* robot_range,
+                                         std::uint8_t* mask, const RobotClassifyParams& params) {
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const ClassCounts before = count_classes(classes, n);
+  const float k_sigma_1 = params.k_sigma * params.sigma_at_unit_amplitude_m;
+  const float lo = params.min_tolerance_m, hi = params.max_tolerance_m;
+  const float fixed = std::clamp(k_sigma_1, lo, hi);
+  RobotClassifyStats st;
+  for (int y = 0; y < h; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const float* rr = robot_range + base;
+    int x0 = 0, x1 = -1;
+    const bool any = rendered_span(rr, w, x0, x1);
+    if (mask != nullptr) mask_row(mask + base, rr, w, x0, x1);
+    if (!any) continue;
+    // Branch-free per pixel but for the rare pixel just in front of the robot (classes within
+    // the robot's span are mixed, so branches on them mispredict).
+    std::uint8_t* c = classes + base;
+    const float* rg = range + base;
+    std::uint32_t fg_to_robot = 0, invalid_to_robot = 0, in_front = 0;
+    for (int x = x0; x <= x1; ++x) {
+      const std::uint32_t rendered = rr[x] < kInfF ? 1u : 0u;
+      const std::uint32_t fg = c[x] == kForeground ? 1u : 0u;
+      const std::uint32_t inv = c[x] == kInvalid ? 1u : 0u;
+      // Behind the robot's surface: range >= robot range - tolerance (NaN range: not behind,
+      // stays unknown).
+      std::uint32_t behind = 0;
+      if constexpr (kAmplitude) {
+        // The tolerance lies in [lo, hi] and float subtraction is monotone: within lo the pixel
+        // is behind, beyond hi it is not, whatever the amplitude; only in between the noise-
+        // scaled tolerance (a division) decides, exactly as written out.
+        behind = rg[x] >= rr[x] - lo ? 1u : 0u;
+        if (behind == 0 && (fg & rendered) != 0 && rg[x] >= rr[x] - hi) {
+          // No usable amplitude (<= 0 or NaN): the widest tolerance.
+          const float a = amplitude[base + x];
+          const float tol = a > 0.0f ? std::clamp(k_sigma_1 / std::min(a, 1.0f), lo, hi) : hi;
+          behind = rg[x] >= rr[x] - tol ? 1u : 0u;
+        }
+      } else {
+        behind = rg[x] >= rr[x] - fixed ? 1u : 0u;
+      }
+      const std::uint32_t fg_robot = rendered & fg & behind;
+      const std::uint32_t inv_robot = rendered & inv;
+      fg_to_robot += fg_robot;
+      invalid_to_robot += inv_robot;
+      in_front += rendered & fg & (behind ^ 1u);
+      c[x] = (fg_robot | inv_robot) != 0 ? kRobot : c[x];
+    }
+    st.robot_foreground += fg_to_robot;
+    st.robot_invalid += invalid_to_robot;
+    st.in_front_of_robot += in_front;
+  }
+  st.robot = before.robot + st.robot_foreground + st.robot_invalid;
+  st.unknown = before.foreground - st.robot_foreground;
+  st.invalid = before.invalid - st.robot_invalid;
   st.ok = true;
   return st;
 }
 
+}  // namespace
+
+RobotClassifyStats classify_robot_depth(ImageView<std::uint8_t> classes,
+                                        ImageView<const float> range,
+                                        ImageView<const float> amplitude,
+                                        ImageView<const float> robot_range,
+                                        const RobotClassifyParams& params,
+                                        ImageView<std::uint8_t> robot_mask) {
+  const int w = classes.width, h = classes.height;
+  const bool with_amplitude =
+      amplitude.width != 0 || amplitude.height != 0 || !amplitude.pixels.empty();
+  const bool with_mask = has_view(robot_mask);
+  if (!classes.well_formed() || !range.same_shape(w, h) || !robot_range.same_shape(w, h) ||
+      (with_amplitude && !amplitude.same_shape(w, h)) ||
+      (with_mask && !robot_mask.same_shape(w, h)) || !params_ok(params))
+    return RobotClassifyStats{};
+  std::uint8_t* mask = with_mask ? robot_mask.pixels.data() : nullptr;
+  return with_amplitude
+             ? classify_depth_pixels<true>(w, h, classes.pixels.data(), range.pixels.data(),
+                                           amplitude.pixels.data(), robot_range.pixels.data(), mask,
+                                           params)
+             : classify_depth_pixels<false>(w, h, classes.pixels.data(), range.pixels.data(),
+                                            nullptr, robot_range.pixels.data(), mask, params);
+}
+
 RobotClassifyStats classify_robot_colour(ImageView<std::uint8_t> classes,
-                                         ImageView<const float> robot_range) {
-  RobotClassifyStats st;
-  if (!classes.well_formed() || !robot_range.same_shape(classes.width, classes.height)) return st;
-  // Branch-free per pixel (most of a colour image is far from the robot), so that the loop
-  // vectorises; 32-bit counters (an image has fewer than 2^32 pixels).
+                                         ImageView<const float> robot_range,
+                                         ImageView<std::uint8_t> robot_mask) {
+  const int w = classes.width, h = classes.height;
+  const bool with_mask = has_view(robot_mask);
+  if (!classes.well_formed() || !robot_range.same_shape(w, h) ||
+      (with_mask && !robot_mask.same_shape(w, h)))
+    return RobotClassifyStats{};
+  // As the depth rule without ranges: only the rendered span of each row is visited.
   const std::size_t n = classes.size();
-  std::uint8_t* c = classes.pixels.data();
-  const float* rr = robot_range.pixels.data();
-  std::uint32_t fg_to_robot = 0, invalid_to_robot = 0, robot = 0, unknown = 0, invalid = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t rendered = rr[i] < kInfF ? 1u : 0u;
-    const std::uint32_t fg = c[i] == kForeground ? 1u : 0u;
-    const std::uint32_t inv = c[i] == kInvalid ? 1u : 0u;
-    const std::uint32_t to_robot = rendered & (fg | inv);
-    fg_to_robot += rendered & fg;
-    invalid_to_robot += rendered & inv;
-    const std::uint8_t out = to_robot != 0 ? kRobot : c[i];
-    c[i] = out;
-    robot += out == kRobot ? 1u : 0u;
-    unknown += out == kForeground ? 1u : 0u;
-    invalid += out == kInvalid ? 1u : 0u;
+  const ClassCounts before = count_classes(classes.pixels.data(), n);
+  RobotClassifyStats st;
+  for (int y = 0; y < h; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    const float* rr = robot_range.pixels.data() + base;
+    int x0 = 0, x1 = -1;
+    const bool any = rendered_span(rr, w, x0, x1);
+    if (with_mask) mask_row(robot_mask.pixels.data() + base, rr, w, x0, x1);
+    if (!any) continue;
+    std::uint8_t* c = classes.pixels.data() + base;
+    std::uint32_t fg_to_robot = 0, invalid_to_robot = 0;
+    for (int x = x0; x <= x1; ++x) {  // branch-free, as the depth rule
+      const std::uint32_t rendered = rr[x] < kInfF ? 1u : 0u;
+      const std::uint32_t fg = rendered & (c[x] == kForeground ? 1u : 0u);
+      const std::uint32_t inv = rendered & (c[x] == kInvalid ? 1u : 0u);
+      fg_to_robot += fg;
+      invalid_to_robot += inv;
+      c[x] = (fg | inv) != 0 ? kRobot : c[x];
+    }
+    st.robot_foreground += fg_to_robot;
+    st.robot_invalid += invalid_to_robot;
   }
-  st.robot_foreground = fg_to_robot;
-  st.robot_invalid = invalid_to_robot;
-  st.robot = robot;
-  st.unknown = unknown;
-  st.invalid = invalid;
+  st.robot = before.robot + st.robot_foreground + st.robot_invalid;
+  st.unknown = before.foreground - st.robot_foreground;
+  st.invalid = before.invalid - st.robot_invalid;
   st.ok = true;
   return st;
 }

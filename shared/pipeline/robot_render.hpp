@@ -5,11 +5,17 @@
 //
 // Rendering: per pixel the radial range of the first hit of the pixel-centre ray with any
 // primitive (capsule, sphere, box), each grown as below; +inf where none is hit. Each primitive
-// is tested only on the pixels of its screen rectangle (the projection of its camera-frame
-// bounding box, mapped through the per-row / per-column extent of the pixel rays, so it holds
-// for any lens distortion); a primitive reaching behind the camera plane is tested everywhere.
-// Primitives are drawn front to back by their nearest possible range, and a pixel already nearer
-// than that skips the ray test (the overlapping joints of an arm make that a quarter of them).
+// is tested only on the pixels of its projected row spans: a convex polygon in the normalised
+// image plane contains its projection (a sphere: the octagon of its tangent lines in 8
+// directions; a capsule: the hull of its end spheres' octagons; a box: the hull of its
+// projected corners), and per pixel row the polygon's extent within the row's band of ray
+// directions selects the columns whose rays can lie in it (per-row / per-column extents of the
+// pixel rays, so it holds for any lens distortion; intervals padded against rounding). A
+// primitive reaching behind the camera plane is tested everywhere. On the slanted links of an
+// arm this tests a quarter fewer pixels than the bounding rectangles did (PMD benchmark, robot
+// and six objects: 13.3k instead of 17.4k ray tests for 6.3k robot pixels; the rest is where
+// links overlap). Primitives are drawn front to back by their nearest possible range, and a
+// pixel already nearer than that skips the ray test.
 //
 // Footprint: a pixel integrates its whole footprint, not its centre ray (a time-of-flight pixel
 // that straddles the robot's edge mixes robot and background: a "flying pixel"; a colour
@@ -48,6 +54,17 @@
 // handles level 5), (b) for depth an object within the tolerance (along the ray) of the grown
 // robot surface, i.e. within inflate + growth + tolerance of the robot, and (c) for colour an
 // object in front of the robot: no range can tell it apart; fusion with the other cameras does.
+// Invalid pixels, why the grown silhouette: the robot's own invalid returns are its mixed
+// pixels at its depth edge (footprint straddling robot and background: within 0.71 px of the
+// outline) and its dark or specular surfaces (inside it). The depth cover (2.12 px) reaches one
+// diagonal pixel step beyond the footprint, so an invalid pixel 8-adjacent to one whose
+// footprint touches the robot is the robot's too: at most one pixel beyond what the robot can
+// explain, the same ring unseen_mask grows the other way (it does not grow into kRobot pixels).
+// Left unseen, these rays passed within a pixel of the robot, and two depth cameras' such rays
+// crossing at the robot's surface were unknown fused space touching it (gateway/fusion/FUSION.md).
+// Residual risk, (d): a dark object (no return) within one pixel of the robot's outline, or in
+// front of it inside its silhouette, is counted as robot by this camera; it lies in the fused
+// robot shadow, whose volume the gateway reports each cycle, or another camera detects it.
 // The robot's virtual detection proper (the paper's "generated object") is the rendered
 // silhouette, finite robot_range, whatever the segmentation saw.
 #include <cstdint>
@@ -83,7 +100,7 @@ struct RobotRenderStats {
   int primitives = 0;               // primitives rendered
   int invalid_primitives = 0;       // non-finite geometry, negative size, non-orthonormal box pose
   int full_image_primitives = 0;    // reaching behind the camera plane: tested on every pixel
-  std::uint64_t pixels_tested = 0;  // ray tests (sum of the rectangles' areas)
+  std::uint64_t pixels_tested = 0;  // pixels of the primitives' row spans (ray tests at most)
   std::uint32_t robot_pixels = 0;   // pixels with a finite robot range
 };
 
@@ -108,8 +125,8 @@ class RobotRenderer {
   // Renders g into robot_range (width x height of the camera; +inf where no primitive is hit)
   // and, when robot_primitive is not empty, the index of the primitive hit (kNoRobotPrimitive
   // where none). Every primitive grows by inflate_m (metres, >= 0) plus the cover growth.
-  // Deterministic, no heap. O(pixels + sum over primitives of their rectangle's pixels + rows +
-  // columns).
+  // Deterministic, no heap. O(pixels + sum over primitives of their spans' pixels + rows x
+  // (polygon corners + log columns) + columns).
   RobotRenderStats render(const robot::RobotGeometry& g, float inflate_m,
                           ImageView<float> robot_range,
                           ImageView<std::uint16_t> robot_primitive = {}) const;
@@ -140,6 +157,7 @@ class RobotRenderer {
   // frame): a ray in [u0, u1] x [v0, v1] belongs to a column whose extent meets [u0, u1] and to a
   // row whose extent meets [v0, v1].
   std::vector<double> col_u_lo_, col_u_hi_, row_v_lo_, row_v_hi_;
+  bool cols_monotone_ = false;  // both column extents non-decreasing in x (binary search)
 };
 
 // Exact first hit along a ray from `origin` in the unit direction `dir`: the distance t >= 0 to
@@ -177,17 +195,22 @@ struct RobotClassifyStats {
 
 // Re-labels the pixels of a depth camera's segmentation image that the rendered robot explains
 // (see the file comment). range: the range the segmentation compared (frame or filtered);
-// amplitude: the frame's amplitude image, or empty (then the fixed sigma). All images of one
-// size. Idempotent on kRobot pixels (they are counted again). O(pixels), no heap.
+// amplitude: the frame's amplitude image, or empty (then the fixed sigma). robot_mask, when not
+// empty: receives 1 where the robot is rendered (finite robot_range), 0 elsewhere (the virtual
+// detection's silhouette). All images of one size. Idempotent on kRobot pixels (they are counted
+// again). Only the rendered span of each row is visited; the counts of the other pixels come
+// from a pass over the classes 8 at a time: O(pixels / 4 + rendered spans), no heap.
 RobotClassifyStats classify_robot_depth(ImageView<std::uint8_t> classes,
                                         ImageView<const float> range,
                                         ImageView<const float> amplitude,
                                         ImageView<const float> robot_range,
-                                        const RobotClassifyParams& params = {});
+                                        const RobotClassifyParams& params = {},
+                                        ImageView<std::uint8_t> robot_mask = {});
 
 // The same for a colour camera: foreground and invalid pixels where the robot is rendered
-// become kRobot. O(pixels), no heap.
+// become kRobot; robot_mask as above. O(pixels / 4 + rendered spans), no heap.
 RobotClassifyStats classify_robot_colour(ImageView<std::uint8_t> classes,
-                                         ImageView<const float> robot_range);
+                                         ImageView<const float> robot_range,
+                                         ImageView<std::uint8_t> robot_mask = {});
 
 }  // namespace vigil::pipeline

@@ -1,4 +1,5 @@
-// Unit tests of hull2d (pixel silhouettes): known polygons, order, degenerate input, extremes.
+// Unit tests of hull2d (pixel silhouettes): known polygons, order, degenerate input, extremes,
+// and the sort-free path for row-ordered input.
 // The comparison against cv::convexHull on random sets is in oracle_hull_qhull.cpp.
 #include <gtest/gtest.h>
 
@@ -63,6 +64,49 @@ TEST(Hull2d, PointsIsSortedInPlaceAndKeepsEveryPixel) {
   std::sort(sorted.begin(), sorted.end(),
             [](const Pixel& a, const Pixel& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   EXPECT_EQ(pts, sorted);
+}
+
+// Input already in row order (y, then x: a silhouette's row extremes) or in (x, y) order takes
+// the sort-free path; it must give exactly the corners, order and start of the sorting path
+// (a shuffled copy), and leave the input as given.
+TEST(Hull2d, SortedInputGivesTheSameHullAsShuffledInput) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 500; ++trial) {
+    std::uniform_int_distribution<int> x(-30, 30);
+    std::uniform_int_distribution<int> rows(1, 1 + trial % 40);
+    std::bernoulli_distribution skip(0.2), single(0.2);
+    Pixels pts;
+    const int y0 = x(rng);
+    const int count = rows(rng);
+    for (int y = y0; y < y0 + count; ++y) {
+      if (skip(rng) && y != y0) continue;
+      int lo = x(rng), hi = x(rng);
+      if (lo > hi) std::swap(lo, hi);
+      if (single(rng)) hi = lo;
+      pts.push_back({lo, y});
+      pts.push_back({hi, y});
+    }
+    Pixels shuffled = pts;
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    const Pixels expected = run(shuffled);
+    Pixels given = pts;
+    Pixels out(given.size() + 1);
+    out.resize(hull2d(given, out));
+    EXPECT_EQ(out, expected) << "trial " << trial << " (row order)";
+    EXPECT_EQ(given, pts) << "trial " << trial << ": row-ordered input was reordered";
+    Pixels by_x = pts;
+    std::sort(by_x.begin(), by_x.end(), [](const Pixel& a, const Pixel& b) {
+      return a.x < b.x || (a.x == b.x && a.y < b.y);
+    });
+    EXPECT_EQ(run(by_x), expected) << "trial " << trial << " (x order)";
+  }
+  // Degenerate row-ordered input: one row (collinear), one column, one pixel.
+  EXPECT_EQ(run({{5, 2}, {9, 2}}), (Pixels{{5, 2}, {9, 2}}));
+  EXPECT_EQ(run({{7, 0}, {7, 0}, {7, 1}, {7, 1}, {7, 4}, {7, 4}}), (Pixels{{7, 0}, {7, 4}}));
+  EXPECT_EQ(run({{3, 3}, {3, 3}}), (Pixels{{3, 3}}));
+  // A diamond in row order starts at its (x, y)-smallest corner, not its first row.
+  EXPECT_EQ(run({{5, 0}, {5, 0}, {3, 2}, {7, 2}, {5, 4}, {5, 4}}),
+            (Pixels{{3, 2}, {5, 0}, {7, 2}, {5, 4}}));
 }
 
 TEST(Hull2d, Degenerate) {

@@ -10,6 +10,7 @@
 // reduced pixel lists) giving the same polytope as the camera.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -219,6 +220,48 @@ TEST(ConeHull, MatchesTheFootprintOracleExactlyWithoutDistortion) {
       EXPECT_GT(chk.inside, 0);
       EXPECT_GT(chk.outside, 0);
     }
+  }
+}
+
+// A silhouette as hull2d returns it takes the O(n) footprint sum (edge merge with the pixel
+// square); the same corners in another order, or the silhouette's pixels themselves, take the
+// hull of every footprint corner. Both must give the identical polytope, with and without
+// distortion and on a random set of convex polygons as well as the shapes.
+TEST(ConeHull, FootprintSumEqualsTheHullOfEveryFootprintCorner) {
+  for (const cam::CameraModel& c : {pmd(), colour(), distorted()}) {
+    const int w = c.intrinsics.width, h = c.intrinsics.height;
+    ConeHullBuilder builder(c, kBox, kMaxCorners);
+    Labeller lab({w, h, 4, w * h, kMaxCorners});
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
+    std::vector<std::vector<geo::Pixel>> silhouettes;
+    for (const Shape& s : shapes(w, h)) {
+      const std::span<const geo::Pixel> sil = label_shape(lab, mask, w, h, s).silhouette;
+      silhouettes.emplace_back(sil.begin(), sil.end());
+    }
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> px(0, w - 1), py(0, h - 1), count(1, 40);
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<geo::Pixel> pts(static_cast<std::size_t>(count(rng)));
+      for (geo::Pixel& p : pts)
+        p = {px(rng), py(rng)};
+      std::vector<geo::Pixel> hull(pts.size() + 1);
+      hull.resize(geo::hull2d(pts, hull));
+      silhouettes.push_back(hull);
+    }
+    int fast = 0;
+    for (const std::vector<geo::Pixel>& sil : silhouettes) {
+      std::vector<geo::Pixel> other = sil;
+      std::reverse(other.begin(), other.end());  // clockwise: not a hull2d polygon
+      if (other.size() >= 3) ++fast;
+      Cone a, b;
+      const ConeResult ra = builder.build(sil, 1.0, a);
+      const ConeResult rb = builder.build(other, 1.0, b);
+      ASSERT_EQ(ra.status, ConeStatus::kOk);
+      ASSERT_EQ(rb.status, ConeStatus::kOk);
+      EXPECT_EQ(ra.corners, rb.corners);
+      expect_same(a, b, 0.0, "corners " + std::to_string(sil.size()));
+    }
+    EXPECT_GT(fast, 150);  // not vacuous: most inputs take the O(n) path
   }
 }
 

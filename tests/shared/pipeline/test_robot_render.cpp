@@ -6,11 +6,14 @@
 //    primitives behind / straddling the camera plane and the camera inside a primitive;
 //  - the footprint cover: every pixel whose footprint (5x5 sub-rays) touches the robot is
 //    rendered, no farther than the nearest sub-ray hit, and the growth stays within its bound;
-//  - classification rules and bad input.
+//  - classification rules and bad input; the rendered-span classification and its counts
+//    against the rule applied to every pixel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "hal/sim/raycast.hpp"
@@ -476,6 +479,88 @@ TEST(RobotClassify, ColourRules) {
   EXPECT_EQ(st.robot, 2u);
   EXPECT_EQ(st.unknown, 1u);
   EXPECT_FALSE(classify_robot_colour({w, h, c}, {w, 2, robot}).ok);
+}
+
+// The classification visits only each row's rendered span and counts the rest 8 pixels at a
+// time: on random images (odd widths, robot blobs with +inf / NaN around them, every class, a
+// stray byte value) classes, counts and the robot mask equal the rule applied to every pixel.
+TEST(RobotClassify, RenderedSpansAndCountsMatchThePerPixelRule) {
+  std::mt19937 rng(17);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  RobotClassifyParams p;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 1 + trial % 37, h = 1 + (trial * 7) % 23;
+    const std::size_t n = static_cast<std::size_t>(w) * h;
+    std::uniform_int_distribution<int> cls(0, 3), coin(0, 9);
+    std::uniform_real_distribution<float> r01(0.0f, 1.0f);
+    std::vector<std::uint8_t> classes(n);
+    std::vector<float> range(n), amplitude(n), robot(n, kInfF);
+    std::uniform_int_distribution<int> px(0, w - 1), py(0, h - 1);
+    const int cx = px(rng), cy = py(rng);
+    const float radius = r01(rng) * static_cast<float>(std::max(w, h));
+    for (std::size_t i = 0; i < n; ++i) {
+      const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+      classes[i] = static_cast<std::uint8_t>(cls(rng));
+      if (trial % 50 == 7 && coin(rng) == 0) classes[i] = 7;  // not a class: left alone
+      range[i] = coin(rng) == 0 ? nan : 1.0f + 2.0f * r01(rng);
+      amplitude[i] = coin(rng) == 0 ? (coin(rng) < 5 ? 0.0f : nan) : r01(rng);
+      if (std::hypot(x - cx, y - cy) <= radius) robot[i] = coin(rng) == 0 ? kInfF : 2.0f;
+      if (coin(rng) == 0) robot[i] = coin(rng) < 5 ? nan : 0.5f + 2.0f * r01(rng);
+    }
+    for (const bool amp : {false, true}) {
+      for (const bool colour : {false, true}) {
+        std::vector<std::uint8_t> want = classes, got = classes;
+        std::uint32_t robot_fg = 0, robot_inv = 0, in_front = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!(robot[i] < kInfF)) continue;
+          if (want[i] == kForeground) {
+            float tol = std::clamp(p.k_sigma * p.sigma_at_unit_amplitude_m, p.min_tolerance_m,
+                                   p.max_tolerance_m);
+            if (amp) {
+              tol = amplitude[i] > 0.0f ? std::clamp(p.k_sigma * p.sigma_at_unit_amplitude_m /
+                                                         std::min(amplitude[i], 1.0f),
+                                                     p.min_tolerance_m, p.max_tolerance_m)
+                                        : p.max_tolerance_m;
+            }
+            if (colour || range[i] >= robot[i] - tol) {
+              want[i] = kRobot;
+              ++robot_fg;
+            } else {
+              ++in_front;
+            }
+          } else if (want[i] == kInvalid) {
+            want[i] = kRobot;
+            ++robot_inv;
+          }
+        }
+        std::vector<std::uint8_t> mask(n, 9);
+        const RobotClassifyStats st =
+            colour ? classify_robot_colour({w, h, got}, {w, h, robot}, {w, h, mask})
+                   : classify_robot_depth(
+                         {w, h, got}, {w, h, range},
+                         amp ? ImageView<const float>(w, h, amplitude) : ImageView<const float>{},
+                         {w, h, robot}, p, {w, h, mask});
+        ASSERT_TRUE(st.ok);
+        ASSERT_EQ(got, want) << "trial " << trial;
+        EXPECT_EQ(st.robot_foreground, robot_fg) << "trial " << trial;
+        EXPECT_EQ(st.robot_invalid, robot_inv) << "trial " << trial;
+        if (!colour) {
+          EXPECT_EQ(st.in_front_of_robot, in_front) << "trial " << trial;
+        }
+        EXPECT_EQ(st.robot,
+                  static_cast<std::uint32_t>(std::count(want.begin(), want.end(), kRobot)))
+            << "trial " << trial;
+        EXPECT_EQ(st.unknown,
+                  static_cast<std::uint32_t>(std::count(want.begin(), want.end(), kForeground)))
+            << "trial " << trial;
+        EXPECT_EQ(st.invalid,
+                  static_cast<std::uint32_t>(std::count(want.begin(), want.end(), kInvalid)))
+            << "trial " << trial;
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_EQ(mask[i], robot[i] < kInfF ? 1 : 0) << "trial " << trial << " pixel " << i;
+      }
+    }
+  }
 }
 
 }  // namespace
