@@ -1,4 +1,4 @@
-// Invalid rays grown by one pixel (see unseen_mask.hpp for why).
+// Invalid rays grown by one pixel, not into the robot's pixels (see unseen_mask.hpp for why).
 #include "shared/pipeline/unseen_mask.hpp"
 
 #include <algorithm>
@@ -14,9 +14,12 @@ std::uint32_t unseen_mask(ImageView<const std::uint8_t> classes, ImageView<std::
     for (int x = 0; x < w; ++x) {
       if (row[static_cast<std::size_t>(x)] != kInvalid) continue;
       const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
-      for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, h - 1); ++yy)
-        for (int xx = x0; xx <= x1; ++xx)
-          mask.at(xx, yy) = kForeground;
+      for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, h - 1); ++yy) {
+        const auto near = classes.row(yy);
+        for (int xx = x0; xx <= x1; ++xx) {
+          if (near[static_cast<std::size_t>(xx)] != kRobot) mask.at(xx, yy) = kForeground;
+        }
+      }
     }
   }
   std::uint32_t n = 0;

@@ -1,5 +1,6 @@
-// unseen_mask: the invalid pixels grown by one pixel, against a brute-force Chebyshev-distance
-// oracle on random class images (borders included), and its shape checks.
+// unseen_mask: the invalid pixels grown by one pixel but not into the robot's (kRobot) pixels,
+// against a brute-force Chebyshev-distance oracle on random class images (borders included), and
+// its shape checks.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,15 +12,16 @@
 namespace vigil::pipeline {
 namespace {
 
-TEST(UnseenMask, IsTheInvalidPixelsGrownByOnePixel) {
+TEST(UnseenMask, IsTheInvalidPixelsGrownByOnePixelOutsideTheRobot) {
   const int w = 37, h = 23;
   std::mt19937 rng(5);
   std::vector<std::uint8_t> classes(static_cast<std::size_t>(w) * h), mask(classes.size());
   for (const double p_invalid : {0.0, 0.02, 0.2, 1.0}) {
     std::bernoulli_distribution inv(p_invalid);
     for (std::uint8_t& c : classes)
-      c = inv(rng) ? kInvalid : static_cast<std::uint8_t>(rng() % 2);  // background, foreground
-    classes[0] = kInvalid;                                             // a corner
+      // background, foreground, robot
+      c = inv(rng) ? kInvalid : rng() % 4 == 0 ? kRobot : static_cast<std::uint8_t>(rng() % 2);
+    classes[0] = kInvalid;  // a corner
     const std::uint32_t n = unseen_mask(ImageView<const std::uint8_t>(w, h, classes), {w, h, mask});
     std::uint32_t want = 0;
     for (int y = 0; y < h; ++y) {
@@ -29,6 +31,8 @@ TEST(UnseenMask, IsTheInvalidPixelsGrownByOnePixel) {
           for (int xx = 0; xx < w; ++xx)
             near = near || (classes[static_cast<std::size_t>(yy) * w + xx] == kInvalid &&
                             std::abs(xx - x) <= 1 && std::abs(yy - y) <= 1);
+        const std::uint8_t own = classes[static_cast<std::size_t>(y) * w + x];
+        near = own == kInvalid || (near && own != kRobot);
         EXPECT_EQ(mask[static_cast<std::size_t>(y) * w + x], near ? kForeground : kBackground)
             << x << "," << y;
         want += near ? 1u : 0u;
