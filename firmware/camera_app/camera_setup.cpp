@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "hal/replay/replay_frame_source.hpp"
 #include "hal/sim/scenario.hpp"
@@ -58,10 +60,21 @@ pipeline::PipelineSettings settings_for(int level) {
 
 // Learns the background from frames of the empty cell: in simulation rendered for the purpose
 // (render_background: the cell before it is put into operation), otherwise the first frames the
-// source delivers, which must show the empty cell (README: commissioning).
-int learn_background(CameraRuntime& rt) {
+// source delivers, which must show the empty cell (README: commissioning; a recording says how
+// many of its first frames do, and set_up_camera() refuses one with too few).
+int learn_background(CameraRuntime& rt, std::optional<std::uint64_t> recorded_background) {
   int n = 0;
+  std::uint64_t dequeued = 0;
   while (!rt.pipeline->learning_done()) {
+    if (recorded_background && dequeued >= *recorded_background) {
+      // Unreadable empty-cell frames were skipped: what follows shows the cell in operation.
+      throw SetupError("learning the background: only " + std::to_string(n) + " of the " +
+                       std::to_string(*recorded_background) +
+                       " empty-cell frames of the recording could be read, the pipeline needs " +
+                       std::to_string(rt.pipeline->learning_frames()) + ": " +
+                       std::string(rt.source->last_error()));
+    }
+    ++dequeued;
     const hal::CaptureResult cap = rt.source->dequeue(5'000'000'000);
     if (cap.status != hal::CaptureStatus::kOk || cap.frame == nullptr) {
       throw SetupError("learning the background: the " + std::string(rt.source->info().backend) +
@@ -109,6 +122,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   robot::KinematicModel robot_model;
   geo::Aabb volume;
   int level = 0;
+  std::optional<std::uint64_t> recorded_background;  // a replayed recording's empty-cell frames
   if (!o.scenario.empty()) {
     if (rt->board.backend != board::Backend::kSim) {
       throw SetupError(rt->board.path + ": backend " +
@@ -157,6 +171,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
       ro.ring_size = rt->board.ring_buffers;
       ro.pacing = o.pacing;
       rt->source = std::make_unique<replay::ReplayFrameSource>(cf, rt->clock, ro);
+      recorded_background = cf.background_frames;
     } else {
       throw SetupError(rt->board.path + ": backend " +
                        std::string(board::to_string(rt->board.backend)) +
@@ -189,7 +204,15 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
 
   rt->pipeline = std::make_unique<pipeline::CameraPipeline>(model, robot_model, volume,
                                                             rt->capacity, settings_for(level));
-  rt->learned_frames = learn_background(*rt);
+  // Learning from frames that show objects would make them background, i.e. free space.
+  if (recorded_background &&
+      *recorded_background < static_cast<std::uint64_t>(rt->pipeline->learning_frames())) {
+    throw SetupError(o.camera_file + ": background_frames: the recording shows the empty cell in " +
+                     std::to_string(*recorded_background) + " frames, the pipeline learns its " +
+                     "background from " + std::to_string(rt->pipeline->learning_frames()) +
+                     " (record with vigil-sim --record: hal/sim/RECORDING.md)");
+  }
+  rt->learned_frames = learn_background(*rt, recorded_background);
 
   CycleConfig cc;
   cc.camera_id = rt->node_id;

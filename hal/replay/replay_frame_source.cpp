@@ -85,16 +85,28 @@ ReplayFrameSource::ReplayFrameSource(cam::CameraFile camera, hal::Clock& clock,
   info_.ring_size = options_.ring_size;
   info_.backend = "replay";
   start_ns_ = options_.start_ns.value_or(clock_.now_ns());
-  const cam::ReplayFrame& first = camera_.frames.front();
-  const cam::ReplayFrame& last = camera_.frames.back();
-  loop_period_s_ = last.t_s - first.t_s + 1.0 / camera_.model.fps;
-  loop_sequence_ = last.index - first.index + 1;
+  background_ = static_cast<std::size_t>(camera_.background_frames);
+  if (background_ < frames) {  // a loop repeats the cell in operation, not the empty cell
+    const cam::ReplayFrame& first = camera_.frames[background_];
+    const cam::ReplayFrame& last = camera_.frames.back();
+    loop_period_s_ = last.t_s - first.t_s + 1.0 / camera_.model.fps;
+    loop_sequence_ = last.index - first.index + 1;
+  }
+}
+
+std::size_t ReplayFrameSource::frame_at(std::uint64_t position, std::uint64_t& loop) const {
+  loop = 0;
+  if (position < background_) return static_cast<std::size_t>(position);
+  const std::uint64_t operating = camera_.frames.size() - background_;
+  const std::uint64_t q = position - background_;
+  loop = q / operating;
+  return background_ + static_cast<std::size_t>(q % operating);
 }
 
 std::uint64_t ReplayFrameSource::capture_ns(std::uint64_t position) const {
-  const std::size_t n = camera_.frames.size();
-  const std::uint64_t loop = position / n;
-  const double t = camera_.frames[position % n].t_s + static_cast<double>(loop) * loop_period_s_;
+  std::uint64_t loop = 0;
+  const std::size_t j = frame_at(position, loop);
+  const double t = camera_.frames[j].t_s + static_cast<double>(loop) * loop_period_s_;
   return start_ns_ + static_cast<std::uint64_t>(std::llround(t * 1e9));
 }
 
@@ -182,13 +194,16 @@ void ReplayFrameSource::mark_corrupt(hal::Frame& frame) {
 
 hal::CaptureResult ReplayFrameSource::dequeue(std::uint64_t timeout_ns) {
   const std::size_t n = camera_.frames.size();
-  const std::uint64_t end = options_.loop ? std::numeric_limits<std::uint64_t>::max() : n;
+  const bool loops = options_.loop && background_ < n;
+  const std::uint64_t end = loops ? std::numeric_limits<std::uint64_t>::max() : n;
   if (next_ >= end) return {hal::CaptureStatus::kEnd, nullptr};
   hal::Frame* frame = ring_.acquire();
   if (frame == nullptr) return {hal::CaptureStatus::kNoBuffer, nullptr};
 
+  // The empty-cell frames are start-up (background learning): delivered at once, in order, none
+  // skipped; pacing applies to the cell in operation.
   posix::PacedFrame paced{true, next_, 0};
-  if (options_.pacing) {
+  if (options_.pacing && next_ >= background_) {
     paced = posix::pace(clock_, next_, end, timeout_ns,
                         [this](std::uint64_t p) { return capture_ns(p); });
   }
@@ -197,8 +212,9 @@ hal::CaptureResult ReplayFrameSource::dequeue(std::uint64_t timeout_ns) {
     return {hal::CaptureStatus::kTimeout, nullptr};
   }
   const std::uint64_t pos = paced.index;
-  const std::size_t j = static_cast<std::size_t>(pos % n);
-  const std::uint64_t seq = camera_.frames[j].index + (pos / n) * loop_sequence_;
+  std::uint64_t loop = 0;
+  const std::size_t j = frame_at(pos, loop);
+  const std::uint64_t seq = camera_.frames[j].index + loop * loop_sequence_;
 
   frame->flags = 0;
   frame->pattern = static_cast<hal::BayerPattern>(camera_.bayer_pattern);

@@ -2,7 +2,9 @@
 // A recording (hal/sim/RECORDING.md) as a HAL frame source: the camera's camera.yaml
 // (shared/camera/camera_file.hpp) lists the frames and their files; dequeue() reads the next
 // frame's files into a ring buffer, paced like a live camera, so the firmware and the gateway
-// run on recorded data exactly as on a camera (the "replay" backend).
+// run on recorded data exactly as on a camera (the "replay" backend). A recording's empty-cell
+// frames (camera.yaml background_frames: its first frames, hal/sim/RECORDING.md) come first,
+// once and unpaced, for the background to be learned from; then the cell in operation.
 //
 // PMD frames: range from range_m (.npy float32, NaN = invalid) or, when a recording has none,
 // from range_mm (16-bit PGM millimetres, 0 = invalid); validity from valid (8-bit PGM, 0 or
@@ -38,9 +40,11 @@ struct ReplayOptions {
   int ring_size = 4;  // capture buffers (the board's ring_buffers), 1..posix::kMaxRingSize
   // Deliver each frame at its recorded time (start_ns + t * 1e9) as a live camera would; a
   // consumer that falls more than a frame behind gets the newest due frame, the skipped ones
-  // counted as dropped (hal/posix/frame_pacing.hpp). Off: every frame at once, in order.
+  // counted as dropped (hal/posix/frame_pacing.hpp). Off: every frame at once, in order. The
+  // empty-cell frames (background_frames()) are never paced nor skipped.
   bool pacing = true;
-  // Start again after the last frame (sequence numbers and times keep increasing); off: kEnd.
+  // Start again after the last frame with the first frame of the cell in operation (the
+  // empty-cell frames come once; sequence numbers and times keep increasing); off: kEnd.
   bool loop = false;
   // Clock time of t = 0 of the recording; nullopt: the clock's time at open.
   std::optional<std::uint64_t> start_ns;
@@ -73,7 +77,12 @@ class ReplayFrameSource final : public hal::FrameSource {
 
   const cam::CameraFile& camera() const { return camera_; }
   bool has_amplitude() const { return amplitude_; }
-  // Capture time of replay position p (frame p % n of loop p / n).
+  // The recording's empty-cell frames (camera.yaml background_frames): the first this many
+  // frames dequeue() delivers, for the background to be learned from; 0 when the recording has
+  // none (then nothing in it is known to show the empty cell).
+  std::uint64_t background_frames() const { return background_; }
+  // Capture time of replay position p: the empty-cell frames once, then the frames of the cell
+  // in operation, looped (frame_at()).
   std::uint64_t capture_ns(std::uint64_t position) const;
   // Frames given back that were not lent (foreign, copies, twice).
   std::uint64_t usage_errors() const { return ring_.usage_errors(); }
@@ -87,6 +96,8 @@ class ReplayFrameSource final : public hal::FrameSource {
   bool load(std::size_t j, Plane p, std::span<const std::uint8_t>& samples);
   const std::string& path(std::size_t j, Plane p) const { return paths_[j * kPlanes + p]; }
   void mark_corrupt(hal::Frame& frame);
+  // Index into camera_.frames of replay position p, and its loop (0 for the empty cell).
+  std::size_t frame_at(std::uint64_t position, std::uint64_t& loop) const;
 
   cam::CameraFile camera_;
   hal::Clock& clock_;
@@ -100,7 +111,8 @@ class ReplayFrameSource final : public hal::FrameSource {
   std::vector<std::string> paths_;    // per frame, per plane (empty: not read)
   std::vector<std::uint8_t> buffer_;  // one file: header + the largest plane + 1
   std::uint64_t start_ns_ = 0;
-  double loop_period_s_ = 0.0;       // recorded span + one frame period
+  std::size_t background_ = 0;       // empty-cell frames first (not looped, not paced)
+  double loop_period_s_ = 0.0;       // recorded span (cell in operation) + one frame period
   std::uint64_t loop_sequence_ = 0;  // last - first recorded index + 1
   std::uint64_t next_ = 0;           // next replay position
   std::optional<std::uint64_t> last_sequence_;

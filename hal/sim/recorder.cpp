@@ -248,6 +248,11 @@ void write_sidecar_header(std::FILE* f, const std::filesystem::path& p, const Re
     }
     print(f, p, "}\n");
   }
+  if (c.background_frames != 0) {
+    print(f, p, "background_frames: %llu  # frames 0..%llu show the empty cell\n",
+          static_cast<unsigned long long>(c.background_frames),
+          static_cast<unsigned long long>(c.background_frames - 1));
+  }
   print(f, p, "frames:  # t = index / fps\n");
   if (std::fflush(f) != 0) fail("cannot write", p, errno);
 }

@@ -47,6 +47,9 @@ struct RecordedCamera {
   cam::CameraModel model;
   int level = 0;
   std::uint16_t node_id = 0;  // id on the camera network, written when nonzero
+  // The first background_frames frames written show the empty cell (RECORDING.md); written to
+  // the sidecar as background_frames when nonzero. The caller writes them first.
+  std::uint64_t background_frames = 0;
 };
 
 // The cell the cameras watch, written into every sidecar so that a recording's camera.yaml

@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,8 +21,11 @@
 #include "hal/sim/render_depth.hpp"
 #include "hal/sim/rng.hpp"
 #include "hal/sim/scenario.hpp"
+#include "hal/sim/sim_frame_source.hpp"
 #include "hal/sim/world.hpp"
 #include "shared/config/error.hpp"
+#include "shared/pipeline/colour_background.hpp"
+#include "shared/pipeline/depth_background.hpp"
 
 namespace {
 
@@ -34,6 +38,7 @@ constexpr int kExitBadInput = 2;
 
 constexpr const char* kUsage =
     "usage: vigil-sim --scenario FILE [--record DIR] [--frames N] [--record-truth]\n"
+    "                 [--background-frames N]\n"
     "\n"
     "Runs a simulated workcell (schema: hal/sim/SCENARIO.md): renders each camera at its own\n"
     "frame rate (frame k at t = k / fps, t < duration_s) and prints one ground-truth line per\n"
@@ -43,6 +48,10 @@ constexpr const char* kUsage =
     "  --record DIR     write frames and per-camera sidecars to DIR (hal/sim/RECORDING.md)\n"
     "  --frames N       at most N frames per camera (N >= 1)\n"
     "  --record-truth   also record the per-pixel ground-truth id images\n"
+    "  --background-frames N\n"
+    "                   with --record: first record N frames of the empty cell per camera, for\n"
+    "                   the background to be learned from (default: what the camera pipeline's\n"
+    "                   learner takes, PMD 64, colour 16; 0: none)\n"
     "  --help           show this help\n"
     "\n"
     "Exit status: 0 success, 2 bad arguments or bad scenario/URDF, 1 runtime failure.\n";
@@ -52,6 +61,7 @@ struct Options {
   std::optional<std::string> record;
   std::optional<std::uint64_t> frames;
   bool record_truth = false;
+  std::optional<std::uint64_t> background_frames;  // default: the pipeline learner's
   bool help = false;
 };
 
@@ -98,6 +108,15 @@ Options parse_args(int argc, char** argv) {
         throw UsageError{"--frames needs a positive integer, got '" + v + "'"};
       }
       o.frames = n;
+    } else if (arg == "--background-frames") {
+      once(o.background_frames.has_value());
+      const std::string v = value();
+      std::uint64_t n = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc() || end != v.data() + v.size() || n > 100000) {
+        throw UsageError{"--background-frames needs an integer 0..100000, got '" + v + "'"};
+      }
+      o.background_frames = n;
     } else if (arg == "--record-truth") {
       if (inline_value) throw UsageError{"--record-truth takes no value"};
       once(o.record_truth);
@@ -109,6 +128,9 @@ Options parse_args(int argc, char** argv) {
   if (o.help) return o;
   if (!seen_scenario) throw UsageError{"--scenario FILE is required"};
   if (o.record_truth && !o.record) throw UsageError{"--record-truth needs --record DIR"};
+  if (o.background_frames && !o.record) {
+    throw UsageError{"--background-frames needs --record DIR"};
+  }
   return o;
 }
 
@@ -120,8 +142,9 @@ struct CameraRun {
   std::vector<float> range, amplitude;
   std::vector<std::uint8_t> valid, raw;
   std::vector<std::uint16_t> truth;
-  std::uint64_t next = 0;   // next frame index
-  std::uint64_t limit = 0;  // frames to render
+  std::uint64_t next = 0;        // next frame index
+  std::uint64_t limit = 0;       // frames to render
+  std::uint64_t background = 0;  // empty-cell frames recorded first (recording index offset)
   double time(std::uint64_t k) const { return static_cast<double>(k) / spec->fps; }
 };
 
@@ -165,6 +188,32 @@ std::string truth_text(const sim::World& world) {
   return s;
 }
 
+// The empty cell (the renderers' static background, as the sim frame source renders it for
+// background learning: same noise seeds and colour illumination times) as each camera's first
+// recorded frames 0..background-1; the scenario's frame k follows as frame background + k.
+void record_empty_cell(const sim::Scenario& sc, std::span<const cam::CameraModel> models,
+                       std::vector<CameraRun>& cams, sim::Recorder& recorder) {
+  const sim::Scene empty;
+  for (std::size_t ci = 0; ci < cams.size(); ++ci) {
+    CameraRun& c = cams[ci];
+    const int w = models[ci].intrinsics.width;
+    const int h = models[ci].intrinsics.height;
+    for (std::uint64_t k = 0; k < c.background; ++k) {
+      const std::uint64_t seed =
+          sim::frame_seed(sc.seed, static_cast<std::uint32_t>(ci), sim::kBackgroundSeedBase + k);
+      if (c.depth) {
+        const sim::DepthFrameView view{w, h, c.range, c.amplitude, c.valid, c.truth};
+        c.depth->render(empty, seed, view);
+        recorder.write_depth(ci, k, c.time(k), view);
+      } else {
+        const sim::BayerFrameView view{w, h, c.raw, c.truth};
+        c.colour->render(empty, seed, c.time(k), view);
+        recorder.write_colour(ci, k, c.time(k), view);
+      }
+    }
+  }
+}
+
 int run(const Options& opt, sim::Scenario scenario) {
   sim::World world(std::move(scenario));
   const sim::Scenario& sc = world.scenario();
@@ -193,9 +242,14 @@ int run(const Options& opt, sim::Scenario scenario) {
   std::unique_ptr<sim::Recorder> recorder;
   if (opt.record) {
     std::vector<sim::RecordedCamera> rc;
-    for (std::size_t i = 0; i < cams.size(); ++i)
-      rc.push_back(
-          {sc.cameras[i].id, models[i], sc.cameras[i].level, static_cast<std::uint16_t>(i + 1)});
+    for (std::size_t i = 0; i < cams.size(); ++i) {
+      // As many empty-cell frames as the camera's pipeline learns its background from.
+      const bool pmd = models[i].type == cam::SensorType::kPmd;
+      cams[i].background = opt.background_frames.value_or(static_cast<std::uint64_t>(
+          pmd ? pipeline::DepthLearnParams{}.frames : pipeline::ColourLearnParams{}.frames));
+      rc.push_back({sc.cameras[i].id, models[i], sc.cameras[i].level,
+                    static_cast<std::uint16_t>(i + 1), cams[i].background});
+    }
     sim::RecorderOptions ro;
     ro.truth = opt.record_truth;
     ro.scenario = opt.scenario;
@@ -205,6 +259,8 @@ int run(const Options& opt, sim::Scenario scenario) {
     ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world};
     recorder = std::make_unique<sim::Recorder>(*opt.record, std::move(rc), std::move(ro));
   }
+
+  if (recorder) record_empty_cell(sc, models, cams, *recorder);
 
   Timing t_world, t_pmd, t_colour, t_record;
   double world_t = std::numeric_limits<double>::quiet_NaN();
@@ -251,7 +307,7 @@ int run(const Options& opt, sim::Scenario scenario) {
       invalid = static_cast<long>(std::count(c.valid.begin(), c.valid.end(), std::uint8_t{0}));
       if (recorder) {
         const auto rs = Clock::now();
-        recorder->write_depth(ci, k, t, view);
+        recorder->write_depth(ci, c.background + k, c.time(c.background + k), view);
         t_record.add(rs);
       }
     } else {
@@ -261,7 +317,7 @@ int run(const Options& opt, sim::Scenario scenario) {
       t_colour.add(start);
       if (recorder) {
         const auto rs = Clock::now();
-        recorder->write_colour(ci, k, t, view);
+        recorder->write_colour(ci, c.background + k, c.time(c.background + k), view);
         t_record.add(rs);
       }
     }
@@ -300,7 +356,13 @@ int run(const Options& opt, sim::Scenario scenario) {
                 static_cast<unsigned long long>(t_record.count));
   }
   std::printf("\n");
-  if (recorder) std::printf("summary: recorded to %s\n", recorder->dir().c_str());
+  if (recorder) {
+    std::printf("summary: empty-cell frames recorded first");
+    for (const CameraRun& c : cams) {
+      std::printf(" %s=%llu", c.spec->id.c_str(), static_cast<unsigned long long>(c.background));
+    }
+    std::printf("\nsummary: recorded to %s\n", recorder->dir().c_str());
+  }
   if (std::fflush(stdout) != 0) {
     std::fprintf(stderr, "vigil-sim: cannot write to standard output\n");
     return kExitRuntime;

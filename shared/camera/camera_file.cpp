@@ -234,11 +234,14 @@ ReplayFrame parse_frame(const YamlNode& n, SensorType type, const CameraFile& ca
 }
 
 CameraFile parse_root(const YamlNode& root, const std::string& directory) {
-  root.expect_keys(
-      {"format_version", "id",     "node_id",     "type",          "level",      "width",
-       "height",         "fps",    "intrinsics",  "camera_matrix", "distortion", "camera_to_world",
-       "near_m",         "far_m",  "units",       "bayer_pattern", "workcell",   "files",
-       "truth_ids",      "frames", "frame_count", "iidc"});
+  root.expect_keys({"format_version", "id",         "node_id",
+                    "type",           "level",      "width",
+                    "height",         "fps",        "intrinsics",
+                    "camera_matrix",  "distortion", "camera_to_world",
+                    "near_m",         "far_m",      "units",
+                    "bayer_pattern",  "workcell",   "background_frames",
+                    "files",          "truth_ids",  "frames",
+                    "frame_count",    "iidc"});
   CameraFile c;
   c.path = root.source();
   c.directory = directory.empty() ? "." : directory;
@@ -321,6 +324,15 @@ CameraFile parse_root(const YamlNode& root, const std::string& directory) {
     for (const YamlNode& f : items) {
       c.frames.push_back(parse_frame(f, type, c, c.frames.empty() ? nullptr : &c.frames.back()));
     }
+  }
+  if (const auto bg = root.find("background_frames")) {
+    // The first frames show the empty cell (hal/sim/RECORDING.md); they must be listed.
+    const std::uint64_t n = bg->as_unsigned();
+    if (n > c.frames.size()) {
+      bg->fail("says " + std::to_string(n) + " empty-cell frames, the file lists " +
+               std::to_string(c.frames.size()) + " frames");
+    }
+    c.background_frames = n;
   }
   if (const auto count = root.find("frame_count")) {
     const std::uint64_t n = count->as_unsigned();

@@ -77,6 +77,9 @@ struct CameraFile {
   bool complete = false;                      // frame_count present: the recording finished
   std::optional<Workcell> workcell;           // absent: the file calibrates a camera only
   std::optional<config::YamlNode> iidc;       // the `iidc` block, for the IIDC backend to read
+  // The first background_frames frames show the empty cell, for the background to be learned
+  // from (hal/sim/RECORDING.md); the rest are the cell in operation. At most frames.size().
+  std::uint64_t background_frames = 0;
 
   bool has_kind(FrameFileKind kind) const { return kinds[static_cast<std::size_t>(kind)]; }
   // directory / frame.file(kind).

@@ -3,7 +3,8 @@
 // range falls back to range_mm, validity to the range, amplitude may be absent; corrupt and
 // missing frame files give flagged frames with messages that name the file and the problem;
 // open-time problems are exceptions; pacing, loop, index gaps and the ring behave like the
-// simulator source; dequeue/enqueue allocate nothing. Recordings of vigil-sim itself and files
+// simulator source; the empty-cell frames come first, once, unpaced; dequeue/enqueue allocate
+// nothing. Recordings of vigil-sim itself and files
 // written by numpy and OpenCV are read by the ReplayVigilSim and ReplayNumpyOpenCv tests, which
 // CTest runs with the recording prepared (tests/hal/replay/CMakeLists.txt).
 #define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in replay_tests
@@ -25,6 +26,8 @@
 #include "hal/replay/replay_frame_source.hpp"
 #include "hal/sim/recorder.hpp"
 #include "hal/sim/sim_frame_source.hpp"
+#include "shared/pipeline/colour_background.hpp"
+#include "shared/pipeline/depth_background.hpp"
 #include "tests/hal/sim/sim_test_util.hpp"
 
 namespace vigil::replay {
@@ -55,20 +58,23 @@ struct Recorded {
 };
 
 // Records `frames` frames of each camera (the simulator source, pacing off) with the real
-// recorder into dir; returns what was recorded per camera.
+// recorder into dir, after `background` frames of the empty cell (declared in the sidecar);
+// returns what was recorded per camera.
 std::vector<std::vector<Recorded>> record(const fs::path& dir, const std::vector<std::string>& ids,
-                                          int frames, bool truth = false) {
+                                          int frames, bool truth = false, int background = 0) {
   sim::World world(small_demo());
   posix::ManualClock clock;
   std::vector<std::unique_ptr<sim::SimFrameSource>> sources;
   std::vector<sim::RecordedCamera> cams;
   sim::SimSourceOptions o;
   o.pacing = false;
+  o.background_frames = background;
   for (const std::string& id : ids) {
     sources.push_back(std::make_unique<sim::SimFrameSource>(world, id, clock, o));
     const sim::CameraSpec& spec = world.scenario().cameras[sources.back()->camera_index()];
     cams.push_back({id, sources.back()->camera(), spec.level,
-                    static_cast<std::uint16_t>(sources.back()->camera_index() + 1)});
+                    static_cast<std::uint16_t>(sources.back()->camera_index() + 1),
+                    static_cast<std::uint64_t>(background)});
   }
   sim::RecorderOptions ro;
   ro.truth = truth;
@@ -77,7 +83,7 @@ std::vector<std::vector<Recorded>> record(const fs::path& dir, const std::vector
   ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world};
   sim::Recorder recorder(dir, cams, ro);
   std::vector<std::vector<Recorded>> out(ids.size());
-  for (int k = 0; k < frames; ++k) {
+  for (int k = 0; k < background + frames; ++k) {
     for (std::size_t c = 0; c < ids.size(); ++c) {
       sim::SimFrameSource& s = *sources[c];
       const hal::CaptureResult r = s.dequeue(0);
@@ -85,7 +91,7 @@ std::vector<std::vector<Recorded>> record(const fs::path& dir, const std::vector
       hal::Frame& f = *r.frame;
       Recorded rec;
       std::vector<std::uint16_t> t(s.truth(f).begin(), s.truth(f).end());
-      const double t_s = s.scenario_time(f.sequence);
+      const double t_s = static_cast<double>(f.sequence) / s.info().fps;  // t = index / fps
       if (f.kind == hal::FrameKind::kDepth) {
         rec.range.assign(f.range_m.begin(), f.range_m.end());
         rec.amplitude.assign(f.amplitude.begin(), f.amplitude.end());
@@ -461,6 +467,55 @@ TEST(Replay, PacingLoopAndIndexGaps) {
   EXPECT_EQ(gap.stats().dropped, 0u);  // not dropped here: missing from the recording
 }
 
+// The empty-cell frames (background_frames in the sidecar) come first, once, at once (not
+// paced: start-up), bit-exact as recorded; the cell in operation is paced and looped without
+// them, its sequence numbers and times continuing from the recording's.
+TEST(Replay, EmptyCellFramesComeFirstOnceAndUnpaced) {
+  sim::test_util::TempDir dir("vigil_replay_");
+  const auto recorded = record(dir.path(), {"pmd1"}, 3, false, 2);
+  const fs::path yaml = dir.path() / "pmd1/camera.yaml";
+  EXPECT_NE(slurp(yaml).find("\nbackground_frames: 2"), std::string::npos);
+  posix::ManualClock clock(0);
+  ReplayOptions o;
+  o.loop = true;
+  o.start_ns = 2'000'000'000;
+  ReplayFrameSource src(yaml.string(), clock, o);
+  EXPECT_EQ(src.background_frames(), 2u);
+  for (std::uint64_t k = 0; k < 2; ++k) {
+    const hal::CaptureResult r = src.dequeue(0);  // due at 2.0 s, 2.1 s: delivered now
+    ASSERT_EQ(r.status, hal::CaptureStatus::kOk);
+    EXPECT_EQ(r.frame->sequence, k);
+    EXPECT_EQ(r.frame->flags, 0u);
+    EXPECT_EQ(clock.now_ns(), 0u);
+    expect_depth_equals(*r.frame, recorded[0][k]);
+    src.enqueue(*r.frame);
+  }
+  // Recorded frames 2, 3, 4, then frames 2, 3, 4 again (loop period 0.2 s + 0.1 s).
+  for (std::uint64_t k = 2; k < 9; ++k) {
+    const hal::CaptureResult r = src.dequeue(10'000'000'000);
+    ASSERT_EQ(r.status, hal::CaptureStatus::kOk);
+    EXPECT_EQ(r.frame->sequence, k);
+    EXPECT_EQ(r.frame->capture_ns, 2'000'000'000u + k * 100'000'000u);
+    EXPECT_EQ(clock.now_ns(), r.frame->capture_ns);  // paced
+    EXPECT_EQ(r.frame->flags, 0u);
+    expect_depth_equals(*r.frame, recorded[0][2 + (k - 2) % 3]);
+    src.enqueue(*r.frame);
+  }
+  EXPECT_EQ(src.stats().dropped, 0u);
+
+  // A sidecar claiming more empty-cell frames than it lists is refused, naming file and key.
+  std::string s = slurp(yaml);
+  s.replace(s.find("background_frames: 2"), 20, "background_frames: 9");
+  spit(yaml, s);
+  try {
+    ReplayFrameSource bad(yaml.string(), clock, unpaced());
+    ADD_FAILURE() << "accepted 9 empty-cell frames of 5";
+  } catch (const config::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("background_frames"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Replay, RingRunsOutAndRejectsForeignFrames) {
   sim::test_util::TempDir dir("vigil_replay_");
   record(dir.path(), {"pmd1"}, 3);
@@ -528,10 +583,16 @@ TEST(ReplayVigilSim, RecordingEqualsTheLiveSimulator) {
   sim::World world(sim::load_scenario(fs::path(VIGIL_SOURCE_DIR) / "hal/sim/scenarios/demo.yaml"));
   posix::ManualClock clock;
   for (const char* id : {"pmd1", "col2"}) {
+    ReplayFrameSource replay((fs::path(dir) / id / "camera.yaml").string(), clock, unpaced());
+    // vigil-sim records the empty cell first, as many frames as the camera's pipeline learns
+    // from, rendered as the live source renders its background frames.
+    const int background = std::string(id) == "pmd1" ? pipeline::DepthLearnParams{}.frames
+                                                     : pipeline::ColourLearnParams{}.frames;
+    EXPECT_EQ(replay.background_frames(), static_cast<std::uint64_t>(background)) << id;
     sim::SimSourceOptions so;
     so.pacing = false;
+    so.background_frames = static_cast<int>(replay.background_frames());
     sim::SimFrameSource live(world, id, clock, so);
-    ReplayFrameSource replay((fs::path(dir) / id / "camera.yaml").string(), clock, unpaced());
     EXPECT_TRUE(replay.camera().complete);
     EXPECT_EQ(replay.camera().node_id, live.camera_index() + 1);
     ASSERT_TRUE(replay.camera().workcell);
@@ -562,7 +623,7 @@ TEST(ReplayVigilSim, RecordingEqualsTheLiveSimulator) {
       live.enqueue(*l.frame);
       ++frames;
     }
-    EXPECT_GE(frames, 2) << id;
+    EXPECT_GE(frames, background + 2) << id;
   }
 }
 

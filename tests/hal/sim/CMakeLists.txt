@@ -20,6 +20,10 @@ sim_cli(position_count 2 "position_count\\.yaml:[0-9]+: cameras\\[1\\]\\.positio
 sim_cli(unknown_key 2 "unknown_key\\.yaml:[0-9]+: .*fsp" --scenario ${bad}/unknown_key.yaml)
 sim_cli(yaml_syntax 2 "yaml_syntax\\.yaml:[0-9]+:" --scenario ${bad}/yaml_syntax.yaml)
 sim_cli(missing_urdf 2 "urdf" --scenario ${bad}/missing_urdf.yaml)
+sim_cli(background_frames_without_record 2 "--background-frames needs --record DIR"
+        --scenario ${demo} --background-frames 3)
+sim_cli(bad_background_frames 2 "--background-frames needs an integer 0\\.\\.100000, got 'x'"
+        --scenario ${demo} --record ${CMAKE_CURRENT_BINARY_DIR}/never_written --background-frames x)
 
 # The recording is read back by independent readers (numpy, OpenCV's Python bindings). Debian's
 # python3 has them; a python3 earlier on PATH (pyenv) may not.

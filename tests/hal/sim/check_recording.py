@@ -37,7 +37,7 @@ def check_camera(c, root, cam_id):
     folder = os.path.join(root, cam_id)
     path = os.path.join(folder, "camera.yaml")
     if not c.expect(os.path.isfile(path), f"{path}: missing"):
-        return 0
+        return 0, 0
     with open(path) as f:
         meta = yaml.safe_load(f)
     where = f"{cam_id}/camera.yaml"
@@ -45,11 +45,11 @@ def check_camera(c, root, cam_id):
     c.expect(meta.get("id") == cam_id, f"{where}: id {meta.get('id')!r} != folder {cam_id!r}")
     kind = meta.get("type")
     if not c.expect(kind in ("pmd", "colour"), f"{where}: type {kind!r}"):
-        return 0
+        return 0, 0
     w, h, fps = meta.get("width"), meta.get("height"), meta.get("fps")
     if not c.expect(isinstance(w, int) and isinstance(h, int) and w > 0 and h > 0,
                     f"{where}: width/height {w}x{h}"):
-        return 0
+        return 0, 0
     c.expect(isinstance(fps, (int, float)) and fps > 0, f"{where}: fps {fps}")
     c.expect(isinstance(meta.get("level"), int) and 0 <= meta["level"] <= 5, f"{where}: level")
 
@@ -71,6 +71,11 @@ def check_camera(c, root, cam_id):
     frames = meta.get("frames") or []
     c.expect(meta.get("frame_count") == len(frames),
              f"{where}: frame_count {meta.get('frame_count')} != {len(frames)} frames (incomplete?)")
+    # The first background_frames frames show the empty cell (RECORDING.md): their truth images,
+    # when recorded, hold nothing but "none" (0) and "background" (1).
+    background = meta.get("background_frames", 0)
+    c.expect(isinstance(background, int) and 0 <= background <= len(frames),
+             f"{where}: background_frames {background!r} not in 0..{len(frames)}")
     truth_ids = meta.get("truth_ids") or {}
     truth_max = max(truth_ids) if truth_ids else None
     for i, fr in enumerate(frames):
@@ -99,7 +104,12 @@ def check_camera(c, root, cam_id):
             v = valid == 255
             c.expect(np.array_equal(v, mm > 0), f"{fw}: valid mask != (range_mm > 0)")
             c.expect(np.array_equal(v, np.isfinite(rng)), f"{fw}: valid mask != isfinite(range_m)")
-            want = np.clip(np.round(rng[v].astype(np.float64) * 1000.0), 1, 65535)
+            # Rounded half away from zero (C's round(); numpy's rounds half to even): ranges that
+            # are odd multiples of 1/16 m are exact ties.
+            mm_exact = rng[v].astype(np.float64) * 1000.0
+            rounded = np.where(mm_exact - np.floor(mm_exact) == 0.5, np.floor(mm_exact) + 1.0,
+                               np.round(mm_exact))
+            want = np.clip(rounded, 1, 65535)
             c.expect(np.array_equal(mm[v].astype(np.float64), want),
                      f"{fw}: range_mm != round(range_m * 1000)")
             c.expect(bool(np.all(rng[v] > 0)), f"{fw}: non-positive valid range")
@@ -116,23 +126,27 @@ def check_camera(c, root, cam_id):
                         f"{fw}: truth must be uint16 {h}x{w}") and \
                     c.expect(truth_max is not None, f"{where}: truth images without truth_ids"):
                 c.expect(int(tr.max()) <= truth_max, f"{fw}: truth id {int(tr.max())} > {truth_max}")
-    return len(frames)
+                if isinstance(background, int) and i < background:
+                    c.expect(int(tr.max()) <= 1,
+                             f"{fw}: an empty-cell frame shows truth id {int(tr.max())}")
+    background = background if isinstance(background, int) else 0
+    return len(frames) - background, background
 
 
 def check_recording(root):
     c = Checker()
     index_path = os.path.join(root, "recording.yaml")
     if not os.path.isfile(index_path):
-        return [f"{index_path}: missing"], {}
+        return [f"{index_path}: missing"], {}, {}
     with open(index_path) as f:
         index = yaml.safe_load(f)
     c.expect(index.get("format_version") == 1, "recording.yaml: format_version is not 1")
     cameras = index.get("cameras") or []
     c.expect(len(cameras) > 0, "recording.yaml: no cameras")
-    counts = {}
+    counts, backgrounds = {}, {}
     for cam_id in cameras:
-        counts[cam_id] = check_camera(c, root, cam_id)
-    return c.problems, counts
+        counts[cam_id], backgrounds[cam_id] = check_camera(c, root, cam_id)
+    return c.problems, counts, backgrounds
 
 
 def main():
@@ -157,18 +171,21 @@ def main():
             if r.returncode != 0:
                 print(f"FAIL: {' '.join(cmd)} exited {r.returncode}: {r.stderr.strip()}")
                 return 1
-        problems, counts = check_recording(root)
+        problems, counts, backgrounds = check_recording(root)
         if args.run:
             for cam_id, n in counts.items():
                 if n != args.frames:
-                    problems.append(f"{cam_id}: {n} frames recorded, expected {args.frames}")
+                    problems.append(f"{cam_id}: {n} scenario frames recorded (after the empty-cell "
+                                    f"frames), expected {args.frames}")
+                if backgrounds[cam_id] == 0:
+                    problems.append(f"{cam_id}: no empty-cell frames recorded (background_frames)")
         for p in problems:
             print("FAIL:", p)
         if problems:
             return 1
         total = sum(counts.values())
-        print(f"OK: {len(counts)} cameras, {total} frames: " +
-              ", ".join(f"{k}={v}" for k, v in counts.items()))
+        print(f"OK: {len(counts)} cameras, {total} scenario frames: " +
+              ", ".join(f"{k}={v} (after {backgrounds[k]} empty-cell)" for k, v in counts.items()))
         return 0
     finally:
         if tmp:
