@@ -1,17 +1,13 @@
 // Gateway end of the controller link (see gateway_end.hpp).
 #include "shared/controller/gateway_end.hpp"
 
+#include "shared/controller/rx_config.hpp"
+
 namespace vigil::ctl {
 namespace {
 
 E2EConfig make(const GatewayRxConfig& c, MessageId m, std::uint64_t timeout_ns) {
-  E2EConfig e;
-  e.data_id = data_id(m, c.link_id);
-  e.dlc = 8;
-  e.max_delta = c.max_delta;
-  e.timeout_ns = timeout_ns;
-  e.foreign_data_ids = c.foreign_data_ids;
-  return e;
+  return rx_config(m, c.link_id, c.max_delta, timeout_ns, c.foreign_data_ids);
 }
 
 }  // namespace
