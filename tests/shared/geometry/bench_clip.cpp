@@ -3,59 +3,24 @@
 // rotated). qhull gets the interior point for free; it then returns the intersection's vertices,
 // ours returns vertices and planes. Prints medians, the ratio and heap allocations per call
 // (operator new, and malloc, which is what qhull uses).
-#define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definition
+#define VIGIL_DEFINE_ALLOC_COUNTER  // own executable: the only definitions
+#define VIGIL_DEFINE_MALLOC_COUNTER
 #include "tests/support/alloc_counter.hpp"
+#include "tests/support/malloc_counter.hpp"
 
 #include <benchmark/benchmark.h>
 #include <libqhull_r/qhull_ra.h>  // C API: libqhullcpp's headers do not compile as C++20
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "shared/geometry/clip.hpp"
-
-// malloc counting for qhull (C code, so operator new does not see it): this executable's malloc
-// family forwards to glibc's. Not under AddressSanitizer, which replaces malloc itself.
-#if defined(__SANITIZE_ADDRESS__)
-#define VIGIL_COUNT_MALLOC 0
-#else
-#define VIGIL_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<long long> g_mallocs{0};
-}
-
-#if VIGIL_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t n);
-void __libc_free(void* p);
-void* malloc(std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void free(void* p) noexcept {
-  __libc_free(p);
-}
-}
-#endif
+#include "tests/support/bench_medians.hpp"
 
 namespace {
 
@@ -165,7 +130,9 @@ void count_allocations(benchmark::State& state, const vigil::test::AllocationSco
   const auto calls = static_cast<double>(state.iterations());
   state.counters["allocs_per_call"] = static_cast<double>(scope.count()) / calls;
   state.counters["mallocs_per_call"] =
-      VIGIL_COUNT_MALLOC ? static_cast<double>(g_mallocs.load() - mallocs_before) / calls : -1.0;
+      vigil::test::kMallocCounted
+          ? static_cast<double>(vigil::test::malloc_count().load() - mallocs_before) / calls
+          : -1.0;
 }
 
 void BM_Ours_Intersect40(benchmark::State& state) {
@@ -173,7 +140,7 @@ void BM_Ours_Intersect40(benchmark::State& state) {
   ClipScratch scratch(256, 128);  // start-up, not per call
   Poly out;
   std::size_t i = 0;
-  const long long mallocs = g_mallocs.load();
+  const long long mallocs = vigil::test::malloc_count().load();
   const vigil::test::AllocationScope scope;
   for (auto _ : state) {
     const ClipStatus s = intersect_polytopes(set[i].a, set[i].b, scratch, out);
@@ -187,7 +154,7 @@ void BM_Ours_Intersect40(benchmark::State& state) {
 void BM_Qhull_Intersect40(benchmark::State& state) {
   static QhullCall call;  // qhT and inputs prepared once
   int i = 0;
-  const long long mallocs = g_mallocs.load();
+  const long long mallocs = vigil::test::malloc_count().load();
   const vigil::test::AllocationScope scope;
   for (auto _ : state) {
     const int n = call.run(i);
@@ -208,33 +175,6 @@ constexpr int kRepetitions = 9;
 VIGIL_BENCH(BM_Ours_Intersect40);
 VIGIL_BENCH(BM_Qhull_Intersect40);
 
-// Console output as usual, plus the median time and allocations of each benchmark.
-class MedianCollector : public benchmark::ConsoleReporter {
- public:
-  struct Median {
-    double real_us = 0.0;
-    double cpu_us = 0.0;
-    double allocs = 0.0;
-    double mallocs = 0.0;
-  };
-  std::map<std::string, Median> medians;
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
-        const auto counter = [&](const char* name) {
-          const auto it = r.counters.find(name);
-          return it != r.counters.end() ? it->second.value : -1.0;
-        };
-        medians[r.run_name.function_name] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(),
-                                             counter("allocs_per_call"),
-                                             counter("mallocs_per_call")};
-      }
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 // Same answers before timing anything: vertex counts of ours and qhull's agree on every pair.
 void check_agreement() {
   ClipScratch scratch(256, 128);
@@ -254,37 +194,34 @@ void check_agreement() {
   }
   // Exact allocation count of ours outside the benchmark loop (whose own bookkeeping may
   // allocate now and then while the counters run).
-  const long long mallocs = g_mallocs.load();
+  const long long mallocs = vigil::test::malloc_count().load();
   const vigil::test::AllocationScope scope;
   for (int k = 0; k < 1000; ++k) {
     const Pair& p = pairs()[static_cast<std::size_t>(k % kPairs)];
     benchmark::DoNotOptimize(intersect_polytopes(p.a, p.b, scratch, out));
   }
   std::printf("ours, 1000 calls: %lld operator new, %lld malloc%s\n", scope.count(),
-              g_mallocs.load() - mallocs, VIGIL_COUNT_MALLOC ? "" : " (not counted here)");
+              vigil::test::malloc_count().load() - mallocs,
+              vigil::test::kMallocCounted ? "" : " (not counted here)");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   check_agreement();
-  MedianCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  const auto ours = reporter.medians.find("BM_Ours_Intersect40");
-  const auto ref = reporter.medians.find("BM_Qhull_Intersect40");
-  if (ours == reporter.medians.end() || ref == reporter.medians.end()) return 0;
-  const MedianCollector::Median& o = ours->second;
-  const MedianCollector::Median& q = ref->second;
+  vigil::test::MedianCollector reporter;
+  if (!vigil::test::run_benchmarks(argc, argv, {}, reporter)) return 1;
+  const auto* o = reporter.find("BM_Ours_Intersect40");
+  const auto* q = reporter.find("BM_Qhull_Intersect40");
+  if (o == nullptr || q == nullptr) return 0;
   // Both clocks: real time suffers most when other jobs share the cores.
   std::printf(
       "\nMedian per call over %d repetitions, same pairs, same run (real / CPU time):\n"
       "  40 x 40 faces  ours %.1f / %.1f us, %.3f allocs + %.3f mallocs/call | qhull 'H' %.1f / "
       "%.1f us, %.1f allocs + %.1f mallocs/call | ratio %.2fx / %.2fx (target >= 1.5x, 0 "
       "allocs)\n",
-      kRepetitions, o.real_us, o.cpu_us, o.allocs, o.mallocs, q.real_us, q.cpu_us, q.allocs,
-      q.mallocs, q.real_us / o.real_us, q.cpu_us / o.cpu_us);
+      kRepetitions, o->real, o->cpu, o->counter("allocs_per_call"), o->counter("mallocs_per_call"),
+      q->real, q->cpu, q->counter("allocs_per_call"), q->counter("mallocs_per_call"),
+      q->real / o->real, q->cpu / o->cpu);
   return 0;
 }

@@ -9,7 +9,6 @@
 #include <fcl/fcl.h>
 #include <array>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 #include "shared/geometry/distance.hpp"
 #include "tests/shared/geometry/geometry_test_util.hpp"
 #include "tests/shared/geometry/qhull_test_util.hpp"
+#include "tests/support/bench_medians.hpp"
 
 namespace {
 
@@ -202,50 +202,23 @@ VIGIL_BENCH(BM_Fcl_SphereBox);
 VIGIL_BENCH(BM_Ours_CapsuleCapsule);
 VIGIL_BENCH(BM_Fcl_CapsuleCapsule);
 
-// Console output as usual, plus the median time and allocations of each benchmark.
-class MedianCollector : public benchmark::ConsoleReporter {
- public:
-  struct Median {
-    double real_ns = 0.0;
-    double cpu_ns = 0.0;
-    double allocs = 0.0;
-  };
-  std::map<std::string, Median> medians;
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
-        const auto it = r.counters.find("allocs_per_call");
-        medians[r.run_name.function_name] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(),
-                                             it != r.counters.end() ? it->second.value : -1.0};
-      }
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  MedianCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  vigil::test::MedianCollector reporter;
+  if (!vigil::test::run_benchmarks(argc, argv, {}, reporter)) return 1;
   // Both clocks: real time suffers most when other jobs share the cores.
   std::printf("\nMedian per call over %d repetitions, same pairs, same run (real / CPU time):\n",
               kRepetitions);
   for (const char* name : {"CapsuleHull40", "SphereBox", "CapsuleCapsule"}) {
-    const auto ours = reporter.medians.find(std::string("BM_Ours_") + name);
-    const auto ref = reporter.medians.find(std::string("BM_Fcl_") + name);
-    if (ours == reporter.medians.end() || ref == reporter.medians.end()) continue;
-    const MedianCollector::Median& o = ours->second;
-    const MedianCollector::Median& f = ref->second;
+    const auto* o = reporter.find(std::string("BM_Ours_") + name);
+    const auto* f = reporter.find(std::string("BM_Fcl_") + name);
+    if (o == nullptr || f == nullptr) continue;
     std::printf(
         "  %-14s ours %6.0f / %6.0f ns, %.1f allocs/call | fcl::distance %6.0f / %6.0f ns, "
         "%.1f allocs/call | ratio %.2fx / %.2fx%s\n",
-        name, o.real_ns, o.cpu_ns, o.allocs, f.real_ns, f.cpu_ns, f.allocs, f.real_ns / o.real_ns,
-        f.cpu_ns / o.cpu_ns,
+        name, o->real, o->cpu, o->counter("allocs_per_call"), f->real, f->cpu,
+        f->counter("allocs_per_call"), f->real / o->real, f->cpu / o->cpu,
         std::string(name) == "CapsuleHull40" ? " (target >= 1.5x, 0 allocs)" : "");
   }
   return 0;

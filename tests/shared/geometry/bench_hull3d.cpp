@@ -3,15 +3,15 @@
 // the ratio (target: ours >= 1.5x faster) and heap allocations per call (target: ours 0).
 // Allocations are counted at malloc, so qhull's C allocations count too (operator new of the
 // allocation counter goes through malloc as well).
-#define VIGIL_DEFINE_ALLOC_COUNTER  // the only definition in this executable
+#define VIGIL_DEFINE_ALLOC_COUNTER  // the only definitions in this executable
+#define VIGIL_DEFINE_MALLOC_COUNTER
 #include "tests/support/alloc_counter.hpp"
+#include "tests/support/malloc_counter.hpp"
 
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,29 +19,7 @@
 #include <libqhull_r/qhull_ra.h>
 
 #include "shared/geometry/hull3d.hpp"
-
-namespace {
-std::atomic<long long> g_mallocs{0};
-}
-
-// glibc lets the executable replace malloc; forward to glibc's own implementation and count.
-extern "C" {
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t n);
-void* malloc(std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
+#include "tests/support/bench_medians.hpp"
 
 namespace vigil::geo {
 namespace {
@@ -86,10 +64,10 @@ void bench_vigil(benchmark::State& state, const Cloud& pts) {
   static FixedPolytope<kPoints, 2 * kPoints> out;
   long long allocs = 0, news = 0;
   for (auto _ : state) {
-    const long long m0 = g_mallocs.load(), n0 = test::allocation_count().load();
+    const long long m0 = test::malloc_count().load(), n0 = test::allocation_count().load();
     const HullStatus s = hull3d(pts, scratch, out);
     benchmark::DoNotOptimize(s);
-    allocs += g_mallocs.load() - m0;
+    allocs += test::malloc_count().load() - m0;
     news += test::allocation_count().load() - n0;
   }
   const double n = static_cast<double>(state.iterations());
@@ -108,7 +86,7 @@ void bench_qhull(benchmark::State& state, const Cloud& pts) {
   int vertices = 0, facets = 0;
   char flags[] = "qhull";
   for (auto _ : state) {
-    const long long m0 = g_mallocs.load(), n0 = test::allocation_count().load();
+    const long long m0 = test::malloc_count().load(), n0 = test::allocation_count().load();
     qhT qh_qh;
     qhT* qh = &qh_qh;
     qh_zero(qh, stderr);
@@ -122,7 +100,7 @@ void bench_qhull(benchmark::State& state, const Cloud& pts) {
     qh_freeqhull(qh, !qh_ALL);
     int curlong = 0, totlong = 0;
     qh_memfreeshort(qh, &curlong, &totlong);
-    allocs += g_mallocs.load() - m0;
+    allocs += test::malloc_count().load() - m0;
     news += test::allocation_count().load() - n0;
   }
   const double n = static_cast<double>(state.iterations());
@@ -131,21 +109,6 @@ void bench_qhull(benchmark::State& state, const Cloud& pts) {
   state.counters["vertices"] = vertices;
   state.counters["faces"] = facets;
 }
-
-// Console output plus the medians and allocation counters, for the ratio lines.
-class Collector : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
-      median_us[r.run_name.function_name] = r.GetAdjustedRealTime();
-      const auto it = r.counters.find("allocs_per_call");
-      if (it != r.counters.end()) allocs[r.run_name.function_name] = it->second.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> median_us, allocs;
-};
 
 }  // namespace
 }  // namespace vigil::geo
@@ -164,32 +127,26 @@ int main(int argc, char** argv) {
                                  [c](benchmark::State& s) { bench_qhull(s, *c); })
         ->Unit(benchmark::kMicrosecond);
   }
-  // Defaults first, so that command-line flags override them.
-  std::vector<char*> args = {argv[0]};
-  static char reps[] = "--benchmark_repetitions=11";
-  static char aggregates[] = "--benchmark_report_aggregates_only=true";
-  static char min_time[] = "--benchmark_min_time=0.1";
-  args.insert(args.end(), {reps, aggregates, min_time});
-  for (int i = 1; i < argc; ++i)
-    args.push_back(argv[i]);
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
-  Collector collector;
-  benchmark::RunSpecifiedBenchmarks(&collector);
-  benchmark::Shutdown();
+  vigil::test::MedianCollector collector;
+  if (!vigil::test::run_benchmarks(
+          argc, argv,
+          {"--benchmark_repetitions=11", "--benchmark_report_aggregates_only=true",
+           "--benchmark_min_time=0.1"},
+          collector))
+    return 1;
 
   int rc = 0;
   for (const auto& [name, cloud] : clouds) {
     const std::string base = std::string("hull3d_") + name;
-    const auto ours = collector.median_us.find(base + "/vigil");
-    const auto ref = collector.median_us.find(base + "/qhull");
-    if (ours == collector.median_us.end() || ref == collector.median_us.end()) continue;
-    const double ours_allocs = collector.allocs[base + "/vigil"];
+    const auto* ours = collector.find(base + "/vigil");
+    const auto* ref = collector.find(base + "/qhull");
+    if (ours == nullptr || ref == nullptr) continue;
+    const double ours_allocs = ours->counter("allocs_per_call");
     std::printf(
         "%s (%zu points): vigil %.1f us, qhull %.1f us, ratio %.2fx (target >= 1.5x); "
         "allocations per call: vigil %.0f, qhull %.0f\n",
-        base.c_str(), cloud->size(), ours->second, ref->second, ref->second / ours->second,
-        ours_allocs, collector.allocs[base + "/qhull"]);
+        base.c_str(), cloud->size(), ours->real, ref->real, ref->real / ours->real, ours_allocs,
+        ref->counter("allocs_per_call"));
     if (ours_allocs != 0.0) rc = 1;  // the hot path must not allocate
   }
   return rc;

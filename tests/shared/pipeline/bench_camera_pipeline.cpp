@@ -24,13 +24,13 @@
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include "tests/support/alloc_counter.hpp"
 #pragma GCC diagnostic pop
+#define VIGIL_DEFINE_MALLOC_COUNTER  // malloc level too: qhull calls malloc, OpenCV posix_memalign
+#include "tests/support/malloc_counter.hpp"
 
 #include <benchmark/benchmark.h>
 #include <sched.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -44,43 +44,6 @@
 #include "shared/pipeline/robot_render.hpp"
 #include "tests/shared/pipeline/reference_pipeline.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
-
-// Every heap allocation at malloc level (the counter above sees operator new only; qhull calls
-// malloc, OpenCV posix_memalign). glibc lets the executable replace these; they forward to
-// glibc's own implementation, so free() stays glibc's.
-namespace {
-std::atomic<long long> g_heap{0};
-}
-extern "C" {
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t n);
-void* __libc_memalign(std::size_t alignment, std::size_t n);
-void* malloc(std::size_t n) noexcept {
-  g_heap.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  g_heap.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  g_heap.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
-  g_heap.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, n);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
-  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return EINVAL;
-  g_heap.fetch_add(1, std::memory_order_relaxed);
-  void* p = __libc_memalign(alignment, n);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
 
 namespace {
 
@@ -283,13 +246,14 @@ void run_passes(benchmark::State& state, const FrameSet& set, const std::string&
   for (auto _ : state) {
     for (std::size_t k = 0; k < n; ++k) {
       Sample s;
-      const long long h0 = g_heap.load(), n0 = vigil::test::allocation_count().load();
+      const long long h0 = vigil::test::malloc_count().load(),
+                      n0 = vigil::test::allocation_count().load();
       const double c0 = thread_cpu_ms();
       const auto w0 = Clock::now();
       frame(k, s);
       s.wall_ms = ms(w0, Clock::now());
       s.cpu_ms = thread_cpu_ms() - c0;
-      heap += g_heap.load() - h0;
+      heap += vigil::test::malloc_count().load() - h0;
       news += vigil::test::allocation_count().load() - n0;
       observe(k, s, found);
       samples.push_back(s);

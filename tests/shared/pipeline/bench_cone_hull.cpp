@@ -5,15 +5,15 @@
 // both paths). Prints per-frame medians (wall and CPU time), the ratio qhull / ours, the hull
 // sizes and heap allocations per frame (counted at malloc: qhull's C allocations and operator new
 // alike).
+#define VIGIL_DEFINE_MALLOC_COUNTER  // the only definition in this executable
+#include "tests/support/malloc_counter.hpp"
 
 #include <benchmark/benchmark.h>
 #include <libqhull_r/qhull_ra.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,30 +22,7 @@
 #include "shared/pipeline/lift.hpp"
 #include "shared/pipeline/object_summary.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
-
-namespace {
-std::atomic<long long> g_mallocs{0};
-}
-
-// glibc lets the executable replace malloc (qhull allocates with it, not with operator new);
-// forward to glibc's own implementation and count.
-extern "C" {
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t n);
-void* malloc(std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
+#include "tests/support/bench_medians.hpp"
 
 namespace {
 
@@ -132,7 +109,7 @@ void bench_vigil(benchmark::State& state) {
   for (auto _ : state) {
     const Frame& f = d.frames[i++ % d.frames.size()];
     pl::ConeHullBuilder& b = *d.builders[f.camera];
-    const long long m0 = g_mallocs.load();
+    const long long m0 = vigil::test::malloc_count().load();
     for (const Object& o : f.objects) {
       float min_range = std::numeric_limits<float>::infinity();
       for (const vigil::wire::PixelSample& p : o.pixels)
@@ -142,7 +119,7 @@ void bench_vigil(benchmark::State& state) {
       vertices += static_cast<double>(cone.vertices().size());
       hulls += 1;
     }
-    allocs += g_mallocs.load() - m0;
+    allocs += vigil::test::malloc_count().load() - m0;
   }
   state.counters["allocs_per_frame"] =
       static_cast<double>(allocs) / static_cast<double>(state.iterations());
@@ -158,7 +135,7 @@ void bench_qhull(benchmark::State& state) {
   char flags[] = "qhull";
   for (auto _ : state) {
     const Frame& f = d.frames[i++ % d.frames.size()];
-    const long long m0 = g_mallocs.load();
+    const long long m0 = vigil::test::malloc_count().load();
     for (const Object& o : f.objects) {
       qhT qh_qh;
       qhT* qh = &qh_qh;
@@ -177,7 +154,7 @@ void bench_qhull(benchmark::State& state) {
       int curlong = 0, totlong = 0;
       qh_memfreeshort(qh, &curlong, &totlong);
     }
-    allocs += g_mallocs.load() - m0;
+    allocs += vigil::test::malloc_count().load() - m0;
   }
   std::fclose(devnull);
   state.counters["allocs_per_frame"] =
@@ -186,22 +163,6 @@ void bench_qhull(benchmark::State& state) {
   state.counters["failed_per_frame"] = failures / static_cast<double>(state.iterations());
 }
 
-class Collector : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type != Run::RT_Aggregate || r.aggregate_name != "median") continue;
-      median_us[r.run_name.function_name] = r.GetAdjustedRealTime();
-      median_cpu_us[r.run_name.function_name] = r.GetAdjustedCPUTime();
-      for (const auto& [k, v] : r.counters)
-        counters[r.run_name.function_name][k] = v.value;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> median_us, median_cpu_us;
-  std::map<std::string, std::map<std::string, double>> counters;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,39 +170,30 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("cone_hull_pmd_frame/qhull", bench_qhull)
       ->Unit(benchmark::kMicrosecond);
-  std::vector<char*> args = {argv[0]};
-  static char reps[] = "--benchmark_repetitions=11";
-  static char aggregates[] = "--benchmark_report_aggregates_only=true";
-  static char min_time[] = "--benchmark_min_time=0.2";
-  args.insert(args.end(), {reps, aggregates, min_time});
-  for (int i = 1; i < argc; ++i)
-    args.push_back(argv[i]);
-  int n = static_cast<int>(args.size());
-  benchmark::Initialize(&n, args.data());
   const Data& d = data();  // render before timing
   std::size_t objects = 0;
   for (const Frame& f : d.frames)
     objects += f.objects.size();
-  Collector collector;
-  benchmark::RunSpecifiedBenchmarks(&collector);
-  benchmark::Shutdown();
+  vigil::test::MedianCollector collector;
+  if (!vigil::test::run_benchmarks(
+          argc, argv,
+          {"--benchmark_repetitions=11", "--benchmark_report_aggregates_only=true",
+           "--benchmark_min_time=0.2"},
+          collector))
+    return 1;
 
-  const auto ours = collector.median_us.find("cone_hull_pmd_frame/vigil");
-  const auto ref = collector.median_us.find("cone_hull_pmd_frame/qhull");
-  if (ours == collector.median_us.end() || ref == collector.median_us.end()) return 0;
-  auto& co = collector.counters["cone_hull_pmd_frame/vigil"];
-  auto& cq = collector.counters["cone_hull_pmd_frame/qhull"];
+  const auto* o = collector.find("cone_hull_pmd_frame/vigil");
+  const auto* q = collector.find("cone_hull_pmd_frame/qhull");
+  if (o == nullptr || q == nullptr) return 0;
   std::printf(
       "A.d per PMD frame (%zu frames, %.1f objects and %.0f pixels per frame): vigil %.1f us "
       "(CPU %.1f), qhull of the lifted points %.1f us (CPU %.1f), ratio %.1fx (CPU %.1fx); "
       "vertices per hull: vigil %.1f, qhull %.1f (%.2f qhull failures per frame: flat point "
       "sets); allocations per frame: vigil %.0f, qhull %.0f\n",
       d.frames.size(), static_cast<double>(objects) / static_cast<double>(d.frames.size()),
-      static_cast<double>(d.pixels) / static_cast<double>(d.frames.size()), ours->second,
-      collector.median_cpu_us[ours->first], ref->second, collector.median_cpu_us[ref->first],
-      ref->second / ours->second,
-      collector.median_cpu_us[ref->first] / collector.median_cpu_us[ours->first],
-      co["vertices_per_hull"], cq["vertices_per_hull"], cq["failed_per_frame"],
-      co["allocs_per_frame"], cq["allocs_per_frame"]);
-  return co["allocs_per_frame"] == 0.0 ? 0 : 1;
+      static_cast<double>(d.pixels) / static_cast<double>(d.frames.size()), o->real, o->cpu,
+      q->real, q->cpu, q->real / o->real, q->cpu / o->cpu, o->counter("vertices_per_hull"),
+      q->counter("vertices_per_hull"), q->counter("failed_per_frame"),
+      o->counter("allocs_per_frame"), q->counter("allocs_per_frame"));
+  return o->counter("allocs_per_frame") == 0.0 ? 0 : 1;
 }

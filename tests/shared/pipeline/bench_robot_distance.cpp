@@ -18,7 +18,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -28,6 +27,7 @@
 #include "shared/pipeline/safety_distance.hpp"
 #include "tests/shared/geometry/qhull_test_util.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
+#include "tests/support/bench_medians.hpp"
 
 namespace {
 
@@ -357,55 +357,31 @@ VIGIL_BENCH(BM_Ours_ZoneDistance);
 VIGIL_BENCH(BM_OursAllPairs_ZoneDistance);
 VIGIL_BENCH(BM_Fcl_ZoneDistance);
 
-class MedianCollector : public benchmark::ConsoleReporter {
- public:
-  struct Median {
-    double real_us = 0.0;
-    double cpu_us = 0.0;
-    double allocs = 0.0;
-  };
-  std::map<std::string, Median> medians;
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
-        const auto it = r.counters.find("allocs_per_call");
-        medians[r.run_name.function_name] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime(),
-                                             it != r.counters.end() ? it->second.value : -1.0};
-      }
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  MedianCollector reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
+  vigil::test::MedianCollector reporter;
+  if (!vigil::test::run_benchmarks(argc, argv, {}, reporter)) return 1;
   auto get = [&](const char* name) {
-    const auto it = reporter.medians.find(name);
-    return it == reporter.medians.end() ? MedianCollector::Median{} : it->second;
+    const auto* m = reporter.find(name);
+    return m != nullptr ? *m : vigil::test::MedianCollector::Median{};
   };
   std::printf("\nMedians over %d repetitions (real / CPU time, microseconds):\n", kRepetitions);
   for (const char* name :
        {"BM_Pmd_Render", "BM_Pmd_RenderClassify", "BM_Colour_Render", "BM_Colour_RenderClassify"}) {
-    const MedianCollector::Median m = get(name);
-    std::printf("  B.a %-26s %8.1f / %8.1f us per frame, %.1f allocs/frame\n", name + 3, m.real_us,
-                m.cpu_us, m.allocs);
+    const vigil::test::MedianCollector::Median m = get(name);
+    std::printf("  B.a %-26s %8.1f / %8.1f us per frame, %.1f allocs/frame\n", name + 3, m.real,
+                m.cpu, m.counter("allocs_per_call"));
   }
-  const MedianCollector::Median o = get("BM_Ours_ZoneDistance");
-  const MedianCollector::Median a = get("BM_OursAllPairs_ZoneDistance");
-  const MedianCollector::Median f = get("BM_Fcl_ZoneDistance");
+  const vigil::test::MedianCollector::Median o = get("BM_Ours_ZoneDistance");
+  const vigil::test::MedianCollector::Median a = get("BM_OursAllPairs_ZoneDistance");
+  const vigil::test::MedianCollector::Median f = get("BM_Fcl_ZoneDistance");
   std::printf(
       "  C.b robot (8 primitives) vs 7 polytopes: ours %.1f / %.1f us, %.1f allocs | ours on "
       "every pair %.1f / %.1f us | fcl::distance on every pair %.1f / %.1f us, %.1f allocs | "
       "ratio fcl / ours %.1fx / %.1fx\n",
-      o.real_us, o.cpu_us, o.allocs, a.real_us, a.cpu_us, f.real_us, f.cpu_us, f.allocs,
-      f.real_us / o.real_us, f.cpu_us / o.cpu_us);
+      o.real, o.cpu, o.counter("allocs_per_call"), a.real, a.cpu, f.real, f.cpu,
+      f.counter("allocs_per_call"), f.real / o.real, f.cpu / o.cpu);
   double lo = 0.0, hi = 0.0;
   const double worst = max_disagreement(lo, hi);
   std::printf(
