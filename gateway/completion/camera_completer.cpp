@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "shared/geometry/hull2d.hpp"
+#include "shared/pipeline/blind_layer.hpp"
 #include "shared/pipeline/cone_hull.hpp"
 #include "shared/pipeline/labelling.hpp"
 #include "shared/pipeline/unseen_space.hpp"
@@ -161,8 +162,10 @@ CameraCompleter::CameraCompleter(std::uint16_t camera_id, const cam::CameraModel
         std::span<geo::Plane>(hull_plane_store_).subspan(i * pcap, pcap)));
   }
   whole_volume_.set_aabb(volume_);
+  // + the blind-layer pieces of a depth camera whose background is learned here (level 0).
   pieces_.resize(pipeline_hull_capacity(capacity_.pipeline, width_, height_) +
-                 capacity_.max_objects + pipeline::kMaxUnseenPieces + 1);
+                 capacity_.max_objects + pipeline::kMaxUnseenPieces + 1 +
+                 static_cast<std::size_t>(pipeline::BlindLayerParams{}.max_pieces));
 }
 
 CameraCompleter::~CameraCompleter() = default;

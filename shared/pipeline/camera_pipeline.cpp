@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "shared/pipeline/blind_layer.hpp"
 #include "shared/pipeline/cone_hull.hpp"
 #include "shared/pipeline/labelling.hpp"
 #include "shared/pipeline/lift.hpp"
@@ -127,8 +128,12 @@ struct CameraPipeline::Impl {
           std::span<geo::Vec3>(vertex_store).subspan(i * vcap, vcap),
           std::span<geo::Plane>(plane_store).subspan(i * pcap, pcap)));
     }
-    hull_ptrs.assign(max_cones + kMaxOutsidePieces, nullptr);
-    kinds.assign(max_cones + kMaxOutsidePieces, wire::ObjectKind::kDetected);
+    // Static unseen pieces: outside the view volume, and a depth camera's blind layer.
+    if (depth) blind_layer.emplace(cam, volume, BlindLayerParams{});
+    const std::size_t max_static =
+        kMaxOutsidePieces + static_cast<std::size_t>(depth ? BlindLayerParams{}.max_pieces : 0);
+    hull_ptrs.assign(max_cones + max_static, nullptr);
+    kinds.assign(max_cones + max_static, wire::ObjectKind::kDetected);
     if (depth) {
       depth_learner.emplace(width, height, DepthLearnParams{});
     } else {
@@ -231,6 +236,12 @@ struct CameraPipeline::Impl {
   ConeHullBuilder cones;
   RobotRenderer renderer;
   UnseenSpace outside;
+  // Depth: the blind layer behind the foreground thresholds (blind_layer.hpp), static unseen
+  // pieces recomputed whenever the thresholds change; empty before finish_learning().
+  std::optional<BlindLayer> blind_layer;
+  std::size_t static_pieces() const {
+    return outside.pieces().size() + (blind_layer ? blind_layer->pieces().size() : 0);
+  }
   robot::LinkPoses link_poses;
   robot::RobotGeometry geometry;
   SafetyZone zone;
@@ -267,6 +278,14 @@ std::size_t CameraPipeline::Impl::append_outside(std::size_t hull_count) {
     hull_ptrs[n] = piece;
     kinds[n] = wire::ObjectKind::kUnseen;
     ++n;
+  }
+  if (blind_layer) {  // principle 1: what the segmentation cannot see counts as occupied
+    for (const geo::Polytope* piece : blind_layer->pieces()) {
+      if (n >= hull_ptrs.size()) break;
+      hull_ptrs[n] = piece;
+      kinds[n] = wire::ObjectKind::kUnseen;
+      ++n;
+    }
   }
   return n;
 }
@@ -540,6 +559,9 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   std::size_t occupancy_n = static_cast<std::size_t>(-1);
   std::size_t hull_count = 0;
   auto finish = [&](bool overflow) -> const FrameResult& {
+    // Blind-layer pieces merged into bigger ones (a superset): visible on every occupancy.
+    if (occupancy_n != static_cast<std::size_t>(-1) && blind_layer && blind_layer->overflow())
+      overflow = true;
     if (overflow) {
       r.info.flags |= wire::frame_flag::kCapacityOverflow;
       ++counters.overflow_frames;
@@ -650,7 +672,7 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
 
   // C.a / C.b.
   distance(r, hull_count, geometry);
-  occupancy_n = std::min(hull_count + outside.pieces().size(), hull_ptrs.size());
+  occupancy_n = std::min(hull_count + static_pieces(), hull_ptrs.size());
   timer.lap(Stage::kDistance);
   return finish(overflow);
 }
@@ -708,6 +730,7 @@ void CameraPipeline::finish_learning() {
     p.use_amplitude = !model.amplitude.empty();
     m.depth_segmenter.emplace(model, p);
     m.depth_learner.reset();
+    m.blind_layer->update(m.depth_segmenter->foreground_threshold());
   } else {
     if (!m.colour_learner) throw std::logic_error("CameraPipeline: background already learned");
     ColourSegmentParams p;
@@ -729,6 +752,8 @@ bool CameraPipeline::configure(const PipelineSettings& settings) {
     return false;
   }
   m.settings = settings;
+  // New range margin: new thresholds, new blind layer (no heap).
+  if (m.depth_segmenter) m.blind_layer->update(m.depth_segmenter->foreground_threshold());
   return true;
 }
 

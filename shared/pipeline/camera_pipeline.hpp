@@ -104,18 +104,21 @@ struct FrameResult {
 
 // The camera's occupancy of the last frame (gateway completion, issue 4): every hull the frame
 // produced with its kind, then the pieces of the monitored volume outside the view volume
-// (unseen_space.hpp, kind kUnseen). After complete() (and process() at level 5): detected
-// objects (kDetected), unseen regions (kUnseen), the robot's shadow cones (kRobot: B.a ran when
-// info.robot_state_sequence != kNoRobotState), outside pieces. After process() at level 4: the
-// same without B.a (the robot is among the kDetected hulls), and the outside pieces. Otherwise
-// (levels 0..3, a rejected frame, level 5 without a robot state) ok is false and both spans are
-// empty. Spans valid until the next call.
+// (unseen_space.hpp, kind kUnseen) and, depth cameras after finish_learning(), the blind-layer
+// pieces behind the foreground thresholds (blind_layer.hpp, kind kUnseen; merged into bigger
+// pieces: every occupancy is flagged kCapacityOverflow).
+// After complete() (and process() at level 5): detected objects (kDetected), unseen regions
+// (kUnseen), the robot's shadow cones (kRobot: B.a ran when info.robot_state_sequence !=
+// kNoRobotState), outside pieces. After process() at level 4: the same without B.a (the robot is
+// among the kDetected hulls), and the outside pieces. Otherwise (levels 0..3, a rejected frame,
+// level 5 without a robot state) ok is false and both spans are empty. Spans valid until the next
+// call.
 struct Occupancy {
   bool ok = false;
   wire::FrameInfo info;  // flags: kDegraded, kCapacityOverflow, kRobotStateStale
   std::span<const geo::Polytope* const> hulls;
   std::span<const wire::ObjectKind> kinds;  // same length and order as hulls
-  std::size_t outside_first = 0;            // hulls[outside_first..] are the outside pieces
+  std::size_t outside_first = 0;            // hulls[outside_first..]: the static unseen pieces
 };
 
 struct PipelineCounters {

@@ -7,7 +7,11 @@
 //    downstream). Colour: all such pixels. Depth: all pixels whose true surface stands in front
 //    of the pixel's blind layer (DepthSegmenter::foreground_threshold()) by more than 3 sigma of
 //    the sensor's noise there; the strict all-pixel figure is printed too (the feet of a person
-//    standing 5 m away are within the noise margin of the floor behind them);
+//    standing 5 m away are within the noise margin of the floor behind them), and the figure
+//    with the blind layer (blind_layer.hpp): a pixel also counts as covered when its true
+//    surface (the simulator's noise-free centre-ray point) lies in a blind-layer piece (that
+//    space is unseen, so occupied, downstream) or behind the threshold on a segment thinner
+//    than the detection capability D;
 //  - specificity: background pixels away from the robot and the objects rarely turn foreground
 //    (without it, "everything is foreground" would pass the completeness test).
 // The robot is foreground too (robot suppression is a later step, B.a).
@@ -17,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "shared/pipeline/blind_layer.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
 
 namespace vigil::pipeline::test {
@@ -28,6 +33,8 @@ struct RunStats {
   int frames_with_objects = 0;
   int strict_ok = 0;    // frames where every pixel of every counting object is covered
   int required_ok = 0;  // same for the required pixels (depth: outside the blind layer)
+  int blind_ok = 0;     // same, blind-layer pieces counting as covered (depth)
+  long uncovered_blind = 0;
   long object_pixels = 0;
   long uncovered = 0;
   long uncovered_required = 0;
@@ -91,6 +98,12 @@ RunStats run_camera(std::size_t index, int step) {
   else
     colour = std::make_unique<ColourSegmenter>(learn_colour(cam, sc.seed), ColourSegmentParams{});
   Labeller labeller({w, h, 32, w * h, 64});
+  std::unique_ptr<BlindLayer> blind;
+  if (depth) {
+    blind = std::make_unique<BlindLayer>(world.cameras()[index], sc.monitored_volume);
+    blind->update(depth->foreground_threshold());
+  }
+  std::vector<std::uint8_t> in_blind(n);
 
   std::vector<std::uint8_t> classes(n), exempt(n), far;
   std::vector<std::uint32_t> integral;
@@ -122,14 +135,33 @@ RunStats run_camera(std::size_t index, int step) {
             cam.ideal_valid()[i] != 0 && cam.ideal_range()[i] + 3.0 * sigma < thr[i] ? 0 : 1;
       }
     }
+    // Blind layer: the true surface in a piece, or behind the threshold on a segment < D.
+    std::fill(in_blind.begin(), in_blind.end(), 0);
+    if (depth) {
+      const auto thr = depth->foreground_threshold();
+      const double d = blind->params().detection_capability_m;
+      const cam::CameraModel& model = world.cameras()[index];
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const std::size_t i = static_cast<std::size_t>(y) * w + x;
+          if (cam.truth()[i] < sim::kTruthFirstObject || !cam.ideal_valid()[i]) continue;
+          const double r = cam.ideal_range()[i];
+          const bool thin = r >= thr[i] && blind->exit_range()[i] - thr[i] < d;
+          in_blind[i] = thin || blind->contains(model.back_project(geo::Vec2(x, y), r), 1e-6);
+        }
+      }
+    }
     const Coverage strict = measure_coverage(cam.truth(), view, labels, true);
     const Coverage required = measure_coverage(cam.truth(), view, labels, true, exempt);
+    const Coverage with_blind = measure_coverage(cam.truth(), view, labels, true, in_blind);
     ++s.frames;
     if (strict.objects > 0) {
       ++s.frames_with_objects;
       s.strict_ok += strict.covered_objects == strict.objects;
       s.required_ok += required.covered_objects == required.objects;
+      s.blind_ok += with_blind.covered_objects == with_blind.objects;
     }
+    s.uncovered_blind += with_blind.uncovered_pixels;
     s.object_pixels += strict.object_pixels;
     s.uncovered += strict.uncovered_pixels;
     s.uncovered_required += required.uncovered_pixels;
@@ -155,6 +187,12 @@ RunStats run_camera(std::size_t index, int step) {
       100.0 * static_cast<double>(s.far_background_fg) /
           static_cast<double>(std::max(s.far_background, 1L)),
       s.overflow_frames);
+  if (depth)
+    std::printf(
+        "%s with the blind layer (%zu pieces): all object pixels covered in %d (%.2f %%); "
+        "uncovered %ld\n",
+        s.camera.c_str(), blind->pieces().size(), s.blind_ok,
+        100.0 * s.blind_ok / std::max(s.frames_with_objects, 1), s.uncovered_blind);
   return s;
 }
 
