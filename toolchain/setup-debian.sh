@@ -11,6 +11,7 @@ host_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libdc1394-dev
   libspdlog-dev
+  chromium
   python3 python3-numpy python3-opencv python3-can python3-serial
 )
 # aarch64 cross build of shared/ and hal/ with their unit tests under qemu-aarch64.

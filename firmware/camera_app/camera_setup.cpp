@@ -9,6 +9,8 @@
 #include <string>
 
 #include "hal/replay/replay_frame_source.hpp"
+#include "hal/sim/hil/world_bus.hpp"
+#include "hal/sim/hil/world_bus_source.hpp"
 #include "hal/sim/scenario.hpp"
 #include "hal/sim/sim_frame_source.hpp"
 #include "hal/sim/world.hpp"
@@ -181,18 +183,32 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   if (o.level) level = *o.level;
   rt->capacity = rt->board.capacities(model.type);
 
+  sim::SimSourceOptions so;
   if (rt->world) {
-    sim::SimSourceOptions so;
     so.ring_size = rt->board.ring_buffers;
     so.max_frames = o.frames;
     so.background_frames = 1;  // one buffer, re-rendered for every training frame
     so.pacing = o.pacing;
-    auto sim_source =
-        std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, so);
-    rt->sim = sim_source.get();
-    // Scenario time 0 is the capture time of the first scenario frame (sequence 1).
-    rt->fallback = std::make_unique<TrajectoryFallback>(*rt->sim, rt->sim->capture_ns(1));
-    rt->source = std::move(sim_source);
+    if (!o.world_bus.empty()) {
+      // HIL: learn the background from an unpaced source now; the run's source follows once the
+      // runner has set the origin (after learning: see below).
+      std::string error;
+      rt->world_bus = hil::WorldBus::open(o.world_bus, error);
+      if (!rt->world_bus) throw SetupError("--world-bus " + error);
+      sim::SimSourceOptions learning = so;
+      learning.pacing = false;
+      auto sim_source =
+          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, learning);
+      rt->sim = sim_source.get();
+      rt->source = std::move(sim_source);
+    } else {
+      auto sim_source =
+          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, so);
+      rt->sim = sim_source.get();
+      // Scenario time 0 is the capture time of the first scenario frame (sequence 1).
+      rt->fallback = std::make_unique<TrajectoryFallback>(*rt->sim, rt->sim->capture_ns(1));
+      rt->source = std::move(sim_source);
+    }
   }
 
   std::string error;
@@ -213,6 +229,24 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
                      " (record with vigil-sim --record: hal/sim/RECORDING.md)");
   }
   rt->learned_frames = learn_background(*rt, recorded_background);
+  if (rt->world_bus) {
+    // HIL: ready; scenario frame 0 (sequence 0: no empty-cell frames, the background is learned)
+    // is captured at the run's origin.
+    rt->world_bus->mark_ready();
+    const std::uint64_t give_up = rt->clock.now_ns() + 600'000'000'000ull;
+    const std::uint64_t origin =
+        rt->world_bus->wait_for_origin([&] { return rt->clock.now_ns() < give_up; });
+    if (origin == 0) throw SetupError("--world-bus " + o.world_bus + ": no origin within 600 s");
+    so.start_ns = origin;
+    so.background_frames = 0;
+    rt->source.reset();
+    auto sim_source =
+        std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, so);
+    rt->sim = sim_source.get();
+    rt->fallback = std::make_unique<TrajectoryFallback>(*rt->sim, origin);
+    rt->source = std::make_unique<hil::WorldBusSource>(*rt->sim, *rt->world_bus, rt->clock);
+    rt->sim_inner = std::move(sim_source);
+  }
 
   CycleConfig cc;
   cc.camera_id = rt->node_id;

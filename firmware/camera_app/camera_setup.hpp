@@ -18,6 +18,9 @@ namespace vigil::sim {
 class World;
 class SimFrameSource;
 }  // namespace vigil::sim
+namespace vigil::hil {
+class WorldBus;
+}  // namespace vigil::hil
 
 namespace vigil::firmware {
 
@@ -36,8 +39,10 @@ struct CameraRuntime {
   std::uint16_t node_id = 1;
   pipeline::PipelineCapacity capacity;
   posix::MonotonicClock clock;
-  std::unique_ptr<sim::World> world;   // --scenario only
-  sim::SimFrameSource* sim = nullptr;  // the source, when it is the simulator
+  std::unique_ptr<sim::World> world;            // --scenario only
+  sim::SimFrameSource* sim = nullptr;           // the source, when it is the simulator
+  std::unique_ptr<hil::WorldBus> world_bus;     // --world-bus only
+  std::unique_ptr<hal::FrameSource> sim_inner;  // --world-bus: the simulator under `source`
   std::unique_ptr<hal::FrameSource> source;
   std::unique_ptr<hal::DatagramLink> link;
   std::unique_ptr<pipeline::CameraPipeline> pipeline;

@@ -23,7 +23,7 @@ T parse_number(const std::string& option, const std::string& text, T lo, T hi) {
 const char* usage() {
   return "usage: vigil-cam --board FILE (--camera FILE | --scenario FILE --camera-id ID)\n"
          "                 --gateway HOST:PORT [--level L] [--frames N] [--no-pacing]\n"
-         "                 [--node-id N] [--gateway-id N]\n";
+         "                 [--node-id N] [--gateway-id N] [--world-bus FILE]\n";
 }
 
 CliOptions parse_cli(const std::vector<std::string>& args) {
@@ -54,6 +54,8 @@ CliOptions parse_cli(const std::vector<std::string>& args) {
       o.pacing = false;
     } else if (a == "--node-id") {
       o.node_id = parse_number<std::uint16_t>(a, value(), 1, 0xFFFE);
+    } else if (a == "--world-bus") {
+      o.world_bus = value();
     } else if (a == "--gateway-id") {
       o.gateway_id = parse_number<std::uint16_t>(a, value(), 0, 0xFFFE);
     } else {
@@ -71,6 +73,9 @@ CliOptions parse_cli(const std::vector<std::string>& args) {
   if (o.scenario.empty() && !o.camera_id.empty()) {
     throw std::invalid_argument(
         "--camera-id goes with --scenario (a camera file names its camera)");
+  }
+  if (!o.world_bus.empty() && o.scenario.empty()) {
+    throw std::invalid_argument("--world-bus goes with --scenario (the simulated world)");
   }
   if (o.gateway.empty()) throw std::invalid_argument("--gateway HOST:PORT is required");
   if (o.node_id && *o.node_id == o.gateway_id) {

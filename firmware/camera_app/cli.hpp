@@ -2,6 +2,7 @@
 // vigil-cam's command line:
 //   vigil-cam --board FILE (--camera FILE | --scenario FILE --camera-id ID) --gateway HOST:PORT
 //             [--level L] [--frames N] [--no-pacing] [--node-id N] [--gateway-id N]
+//             [--world-bus FILE]
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -20,6 +21,9 @@ struct CliOptions {
   bool pacing = true;
   std::optional<std::uint16_t> node_id;  // this camera's id on the network (default: see README)
   std::uint16_t gateway_id = 0;
+  // --world-bus (with --scenario): a HIL run's world bus (hal/sim/hil/world_bus.hpp); the
+  // scenario starts at its origin and the rendered robot is the robot simulator's.
+  std::string world_bus;
   bool help = false;
 };
 

@@ -7,5 +7,5 @@ vigil_add_library(vigil_gateway_service SOURCES ${srcs}
                        vigil_pipeline vigil_config)
 find_package(spdlog REQUIRED)
 add_executable(vigil-gateway vigil_gateway_main.cpp)
-target_link_libraries(vigil-gateway PRIVATE vigil_gateway_service vigil_hal_posix spdlog::spdlog
-                                            vigil_warnings)
+target_link_libraries(vigil-gateway PRIVATE vigil_gateway_service vigil_gateway_web vigil_hal_posix
+                                            spdlog::spdlog vigil_warnings)

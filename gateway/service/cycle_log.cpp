@@ -35,9 +35,6 @@ struct Writer {
   }
 };
 
-double s(std::uint64_t ns) {
-  return static_cast<double>(ns) * 1e-9;
-}
 double ms(std::uint64_t ns) {
   return static_cast<double>(ns) * 1e-6;
 }
@@ -64,11 +61,14 @@ const char* source_name(fusion::Source src) {
 
 }  // namespace
 
-std::size_t format_cycle_json(const CycleReport& r, std::span<char> out) {
+std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::uint64_t origin_ns) {
   Writer w{out};
+  const auto since = [origin_ns](std::uint64_t ns) {
+    return static_cast<double>(static_cast<std::int64_t>(ns - origin_ns)) * 1e-9;
+  };
   const bool finite = r.has_distance && std::isfinite(r.distance_m);
-  w.put("{\"cycle\":%llu,\"t\":%.9f", static_cast<unsigned long long>(r.cycle), s(r.t_ns));
-  w.number_or_null("capture_t", r.capture_ns != 0, s(r.capture_ns));
+  w.put("{\"cycle\":%llu,\"t\":%.9f", static_cast<unsigned long long>(r.cycle), since(r.t_ns));
+  w.number_or_null("capture_t", r.capture_ns != 0, since(r.capture_ns));
   w.number_or_null("distance_m", finite, r.distance_m);
   w.number_or_null("distance_at_send_m", finite, r.distance_at_send_m);
   w.put(",\"no_object\":%s", r.has_distance && !std::isfinite(r.distance_m) ? "true" : "false");
@@ -114,13 +114,14 @@ std::size_t format_cycle_json(const CycleReport& r, std::span<char> out) {
   return w.ok ? w.n : 0;
 }
 
-std::unique_ptr<CycleLog> CycleLog::open(const std::string& path, std::string& error) {
+std::unique_ptr<CycleLog> CycleLog::open(const std::string& path, std::string& error,
+                                         std::uint64_t origin_ns) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
     error = "cycle log " + path + ": open: " + std::strerror(errno);
     return nullptr;
   }
-  return std::unique_ptr<CycleLog>(new CycleLog(f));
+  return std::unique_ptr<CycleLog>(new CycleLog(f, origin_ns));
 }
 
 CycleLog::~CycleLog() {
@@ -128,7 +129,8 @@ CycleLog::~CycleLog() {
 }
 
 void CycleLog::write(const CycleReport& r) {
-  const std::size_t n = format_cycle_json(r, std::span<char>(buffer_.data(), buffer_.size() - 1));
+  const std::size_t n =
+      format_cycle_json(r, std::span<char>(buffer_.data(), buffer_.size() - 1), origin_ns_);
   if (n == 0) {
     ++errors_;
     return;

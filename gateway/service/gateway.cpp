@@ -114,6 +114,14 @@ void Gateway::receive_controller(std::uint64_t now) {
   }
 }
 
+bool Gateway::set_camera_level(std::size_t camera, int level) {
+  if (camera >= config_.cameras.size() || level < 0 || level > 5) return false;
+  config_.cameras[camera].level = level;
+  ++config_id_;         // a new configuration id: the camera's ack of the old one no longer counts
+  last_config_ns_ = 0;  // send it in this cycle
+  return true;
+}
+
 void Gateway::talk_to_cameras(std::uint64_t now) {
   const bool new_joints = !joints_.empty() && joints_.newest().sequence != joints_sent_;
   const bool time_ref = now - last_time_ref_ns_ >= kSecond || last_time_ref_ns_ == 0;

@@ -88,6 +88,11 @@ class Gateway {
   const CycleReport& cycle();
   // The last frame of a stopping service: override 0, reason shutdown. No heap.
   void send_stop();
+  // From now on asks camera `camera` (configuration index) for processing level `level`: the
+  // configuration is re-sent at once and until the camera reports it in effect (vigil-gateway
+  // does this on SIGHUP for levels changed in its file). False for an index or level out of
+  // range. No heap.
+  bool set_camera_level(std::size_t camera, int level);
 
   const CameraIntake& intake() const { return *intake_; }
   std::uint16_t local_port() const { return intake_->local_port(); }
@@ -98,6 +103,9 @@ class Gateway {
   const completion::CameraCompleter& completer(std::size_t camera) const {
     return *completers_[camera];
   }
+  // The robot's safety zone (margin 0: the robot itself) the last fusion ran against; null when
+  // it had none. Valid until the next cycle(), for views.
+  const pipeline::SafetyZone* fused_zone() const { return fused_have_zone_ ? &zone_ : nullptr; }
 
  private:
   void receive_controller(std::uint64_t now);

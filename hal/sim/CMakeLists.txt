@@ -12,3 +12,5 @@ vigil_add_library(vigil_hal_simsource SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sim_fr
                   DEPS vigil_sim vigil_hal_posix)
 # controller/: vigil-robot-sim, the simulated 6-axis robot controller on the CAN/SLCAN link.
 vigil_optional_subdirectory(controller)
+# hil/: the hardware-in-the-loop runner vigil-hil and the world bus (vigil_hil_bus).
+vigil_optional_subdirectory(hil)

@@ -1,3 +1,3 @@
-foreach(part completion fusion ssm service)
+foreach(part completion fusion ssm web service)
   vigil_optional_subdirectory(${part})
 endforeach()

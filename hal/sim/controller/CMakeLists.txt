@@ -7,5 +7,5 @@ vigil_add_library(vigil_robot_sim
                           ${CMAKE_CURRENT_SOURCE_DIR}/robot_sim_loop.cpp
                   DEPS vigil_controller vigil_hal_can vigil_sim)
 add_executable(vigil-robot-sim ${CMAKE_CURRENT_SOURCE_DIR}/vigil_robot_sim_main.cpp)
-target_link_libraries(vigil-robot-sim PRIVATE vigil_robot_sim vigil_hal_can vigil_hal_posix
+target_link_libraries(vigil-robot-sim PRIVATE vigil_robot_sim vigil_hal_can vigil_hal_posix vigil_hil_bus
                                               vigil_warnings)

@@ -23,6 +23,7 @@
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/sim/controller/robot_controller.hpp"
 #include "hal/sim/controller/robot_sim_loop.hpp"
+#include "hal/sim/hil/world_bus.hpp"
 #include "hal/sim/scenario.hpp"
 #include "shared/config/error.hpp"
 
@@ -38,6 +39,7 @@ constexpr const char* kUsage =
     "usage: vigil-robot-sim --scenario FILE (--slcan TTY | --socketcan IFACE | --can-fd N)\n"
     "                       [--candump FILE] [--duration S] [--cycle-ms MS] [--link-id N]\n"
     "                       [--bitrate BPS] [--tty-baud BAUD] [--log-every S]\n"
+    "                       [--world-bus FILE]\n"
     "\n"
     "Simulated 6-axis robot controller on the Vigil controller link (CAN message set\n"
     "shared/controller/vigil.dbc). Follows the scenario's robot trajectory, sends JointStateA/B\n"
@@ -56,13 +58,15 @@ constexpr const char* kUsage =
     "  --bitrate BPS     SLCAN CAN bit rate (default 500000)\n"
     "  --tty-baud BAUD   SLCAN serial baud (default 115200)\n"
     "  --log-every S     periodic log line every S seconds (default 1; 0: none)\n"
+    "  --world-bus FILE  HIL: write the true joint state every cycle to this world bus\n"
+    "                    (hal/sim/hil/world_bus.hpp), so the simulated cameras see this robot\n"
     "  --help            show this help\n"
     "\n"
     "Exit status: 0 success, 2 bad arguments or scenario, 1 runtime failure.\n";
 
 struct Options {
   std::string scenario;
-  std::optional<std::string> slcan, socketcan, candump;
+  std::optional<std::string> slcan, socketcan, candump, world_bus;
   std::optional<int> can_fd;
   std::optional<double> duration_s;
   int cycle_ms = 10;
@@ -115,6 +119,8 @@ Options parse_args(int argc, char** argv) {
       o.can_fd = number<int>(arg, value(), 0, 1 << 20, "a file descriptor number");
     } else if (arg == "--candump") {
       o.candump = value();
+    } else if (arg == "--world-bus") {
+      o.world_bus = value();
     } else if (arg == "--duration") {
       o.duration_s = number<double>(arg, value(), 1e-3, 1e7, "a positive number of seconds");
     } else if (arg == "--cycle-ms") {
@@ -222,6 +228,19 @@ int run(const Options& o) {
     logged = std::make_unique<hal::LoggingTransport>(*transport, *dump);
   }
   hal::CanTransport& link = logged ? static_cast<hal::CanTransport&>(*logged) : *transport;
+  std::unique_ptr<hil::WorldBus> bus;
+  if (o.world_bus) {
+    bus = hil::WorldBus::open(*o.world_bus, error);
+    if (!bus) {
+      std::fprintf(stderr, "vigil-robot-sim: --world-bus %s\n", error.c_str());
+      return kExitRuntime;
+    }
+    if (bus->dof() != static_cast<int>(ctl::kJoints)) {
+      std::fprintf(stderr, "vigil-robot-sim: --world-bus %s: %d joints, the robot has %zu\n",
+                   o.world_bus->c_str(), bus->dof(), ctl::kJoints);
+      return kExitBadInput;
+    }
+  }
 
   sim::RobotSimConfig cfg;
   cfg.cycle_ns = static_cast<std::uint64_t>(o.cycle_ms) * 1'000'000u;
@@ -229,6 +248,7 @@ int run(const Options& o) {
   posix::MonotonicClock clock;
   const std::uint64_t start = clock.now_ns();
   sim::RobotController controller(cfg, program, start);
+  if (bus) bus->write_robot(start, controller.joints());
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -251,6 +271,7 @@ int run(const Options& o) {
   int status = kExitOk;
   while (!g_stop && (end == 0 || clock.now_ns() < end)) {
     const sim::CycleReport r = loop.run_cycle();
+    if (bus) bus->write_robot(r.now_ns, controller.joints());
     const double t = static_cast<double>(r.now_ns - start) * 1e-9;
     if (r.link_closed) {
       std::printf("t=%.3f link closed by the other end (%s): no more limits\n", t,

@@ -1,0 +1,2 @@
+cameras:
+  - {id: pmd9, kill_at_s: 1}

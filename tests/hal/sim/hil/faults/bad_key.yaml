@@ -1,0 +1,1 @@
+controller_link: {cut_at: 3}

@@ -1,0 +1,2 @@
+datagrams:
+  - {camera: all, drop: 1.5}
