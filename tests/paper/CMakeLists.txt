@@ -16,7 +16,10 @@ add_custom_target(paper-figures
   COMMENT "Rerunning the paper's experiments (Figs. 4, 6-9) into ${PROJECT_BINARY_DIR}/paper"
   USES_TERMINAL)
 
-if(VIGIL_BUILD_TESTS AND VIGIL_SYSTEM_PYTHON)
+# Optimised builds only (like the HIL runs): the quick set renders and fuses a few hundred
+# multi-camera frames, minutes in a debug or sanitizer build for nothing those builds add.
+string(TOLOWER "${CMAKE_BUILD_TYPE}" paper_build_type)
+if(VIGIL_BUILD_TESTS AND VIGIL_SYSTEM_PYTHON AND paper_build_type MATCHES "^(release|relwithdebinfo)$")
   add_test(NAME paper_figures_quick
            COMMAND ${VIGIL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_figures.py
                    $<TARGET_FILE:vigil-paper> ${plot} ${CMAKE_CURRENT_BINARY_DIR}/quick)

@@ -155,9 +155,14 @@ TEST(FusionSim, DemoStaggeredCapturesStayBelowTruthAtTheReferenceTime) {
   }
 }
 
-// The paper's Fig. 7: two depth cameras, a box about 0.6 m in front of the robot. The fused
-// distance (levels 0..4) exceeds the level-5 image-based distance.
-TEST(FusionSim, Fig7FusedExceedsLevel5) {
+// The paper's Fig. 7: two depth cameras, a box about 0.6 m in front of the robot. Both distances
+// stay at or below the truth and the fused one (levels 0..4) is at least the level-5 image-based
+// one. Issue 4 asks for "larger": that held (0.067 against 0.008-0.014 m) until the depth
+// cameras' blind layers counted as unseen (blind_layer.hpp): with depth cameras only, both see
+// the floor around the robot's base through a blind layer thicker than the detection capability,
+// so the closest unknown space touches the base and both distances are 0 (printed below). The
+// paper's own measure (distance to the box) is compared in tests/paper (fused 0.45 > 0.20 m).
+TEST(FusionSim, Fig7FusedAtLeastLevel5) {
   SimRig rig(test::source_path("tests/gateway/fusion/scenarios/fig7.yaml"));
   ASSERT_EQ(rig.cameras(), 2u);
   Fusion f(test::sim_config(rig.world()));
@@ -180,7 +185,7 @@ TEST(FusionSim, Fig7FusedExceedsLevel5) {
     const double l5 = r5.distance;
     EXPECT_LE(fused, truth + 1e-6);
     EXPECT_LE(l5, truth + 1e-6);
-    EXPECT_GT(fused, l5) << "t " << t;
+    EXPECT_GE(fused, l5) << "t " << t;
     sum_fused += fused;
     sum_l5 += l5;
     std::printf(
