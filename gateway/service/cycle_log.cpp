@@ -5,35 +5,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "gateway/service/json_text.hpp"
+
 namespace vigil::gateway {
 namespace {
-
-// Appends printf-formatted text; on overflow marks the writer failed.
-struct Writer {
-  std::span<char> out;
-  std::size_t n = 0;
-  bool ok = true;
-  template <class... A>
-  void put(const char* fmt, A... a) {
-    if (!ok) return;
-    const int k = std::snprintf(out.data() + n, out.size() - n, fmt, a...);
-    if (k < 0 || static_cast<std::size_t>(k) >= out.size() - n) {
-      ok = false;
-      return;
-    }
-    n += static_cast<std::size_t>(k);
-  }
-  void number_or_null(const char* key, bool has, double v) {
-    if (has && std::isfinite(v)) {
-      put(",\"%s\":%.6f", key, v);
-    } else {
-      put(",\"%s\":null", key);
-    }
-  }
-  void point(const char* key, const geo::Vec3& p) {
-    put(",\"%s\":[%.4f,%.4f,%.4f]", key, p.x(), p.y(), p.z());
-  }
-};
 
 double ms(std::uint64_t ns) {
   return static_cast<double>(ns) * 1e-6;
@@ -47,30 +22,18 @@ const char* camera_state(const CameraCycleStatus& c) {
   return "ok";
 }
 
-const char* source_name(fusion::Source src) {
-  switch (src) {
-    case fusion::Source::kFused:
-      return "fused";
-    case fusion::Source::kLevel5:
-      return "level5";
-    case fusion::Source::kNone:
-      break;
-  }
-  return "none";
-}
-
 }  // namespace
 
 std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::uint64_t origin_ns) {
-  Writer w{out};
+  JsonText w{out};
   const auto since = [origin_ns](std::uint64_t ns) {
     return static_cast<double>(static_cast<std::int64_t>(ns - origin_ns)) * 1e-9;
   };
   const bool finite = r.has_distance && std::isfinite(r.distance_m);
   w.put("{\"cycle\":%llu,\"t\":%.9f", static_cast<unsigned long long>(r.cycle), since(r.t_ns));
-  w.number_or_null("capture_t", r.capture_ns != 0, since(r.capture_ns));
-  w.number_or_null("distance_m", finite, r.distance_m);
-  w.number_or_null("distance_at_send_m", finite, r.distance_at_send_m);
+  w.field_number_or_null("capture_t", r.capture_ns != 0, since(r.capture_ns));
+  w.field_number_or_null("distance_m", finite, r.distance_m);
+  w.field_number_or_null("distance_at_send_m", finite, r.distance_at_send_m);
   w.put(",\"no_object\":%s", r.has_distance && !std::isfinite(r.distance_m) ? "true" : "false");
   w.put(",\"speed_limit\":%.4f,\"max_tool_speed_mps\":%.4f,\"state\":\"%s\"", r.speed_limit,
         r.max_tool_speed_mps, to_string(r.state));
@@ -88,8 +51,8 @@ std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::ui
   } else {
     w.put(",\"source_camera\":null");
   }
-  w.point("robot_point", r.robot_point);
-  w.point("object_point", r.object_point);
+  w.field_vec("robot_point", r.robot_point);
+  w.field_vec("object_point", r.object_point);
   w.put(",\"shadow_beyond_robot_m3\":%.4f",
         std::isfinite(r.shadow_beyond_robot_m3) ? r.shadow_beyond_robot_m3 : -1.0);
   const std::string_view mode = r.controller_ok ? ctl::to_string(r.controller.mode) : "lost";

@@ -7,48 +7,12 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "gateway/service/json_text.hpp"
+
 namespace vigil::gateway {
 namespace {
 
-// Appends printf-formatted text into a fixed buffer; on overflow marks itself failed. mark() and
-// rollback() drop a part that did not fit (an object) and keep what came before.
-struct Writer {
-  std::span<char> out;
-  std::size_t n = 0;
-  bool ok = true;
-  template <class... A>
-  void put(const char* fmt, A... a) {
-    if (!ok) return;
-    const int k = std::snprintf(out.data() + n, out.size() - n, fmt, a...);
-    if (k < 0 || static_cast<std::size_t>(k) >= out.size() - n) {
-      ok = false;
-      return;
-    }
-    n += static_cast<std::size_t>(k);
-  }
-  void vec(const geo::Vec3& p) { put("[%.4f,%.4f,%.4f]", p.x(), p.y(), p.z()); }
-  void number_or_null(double v, bool has) {
-    if (has && std::isfinite(v)) {
-      put("%.6f", v);
-    } else {
-      put("null");
-    }
-  }
-};
-
-const char* source_name(fusion::Source src) {
-  switch (src) {
-    case fusion::Source::kFused:
-      return "fused";
-    case fusion::Source::kLevel5:
-      return "level5";
-    case fusion::Source::kNone:
-      break;
-  }
-  return "none";
-}
-
-void put_polytope(Writer& w, std::span<const geo::Vec3> vs) {
+void put_polytope(JsonText& w, std::span<const geo::Vec3> vs) {
   w.put("[");
   for (std::size_t i = 0; i < vs.size(); ++i) {
     if (i) w.put(",");
@@ -57,7 +21,7 @@ void put_polytope(Writer& w, std::span<const geo::Vec3> vs) {
   w.put("]");
 }
 
-void put_robot(Writer& w, const pipeline::SafetyZone* zone) {
+void put_robot(JsonText& w, const pipeline::SafetyZone* zone) {
   w.put(",\"robot\":[");
   if (zone != nullptr && zone->valid) {
     for (int i = 0; i < zone->count; ++i) {
@@ -164,7 +128,7 @@ std::string_view SnapshotBuilder::build(const Gateway& gw, const CycleReport& r,
                                         std::string_view reason, std::uint64_t origin_ns) {
   ++builds_;
   fuse(gw, r);
-  Writer w{std::span<char>(buffer_.data(), buffer_.size())};
+  JsonText w{std::span<char>(buffer_.data(), buffer_.size())};
   const bool finite = r.has_distance && std::isfinite(r.distance_m);
   w.put("{\"cycle\":%llu,\"t\":%.9f,\"reason\":\"%.*s\",\"state\":\"%s\",\"distance_m\":",
         static_cast<unsigned long long>(r.cycle),
