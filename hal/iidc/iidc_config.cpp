@@ -8,10 +8,17 @@
 namespace vigil::hal {
 namespace {
 
+// Appends piece by piece: GCC 12 at -O3 warns (-Wrestrict, a false positive) on
+// ":" + std::to_string(...) here.
 std::string where(const config::YamlNode& n) {
   std::string s = n.source();
-  if (n.line() > 0) s += ":" + std::to_string(n.line());
-  return s + ": " + n.path();
+  if (n.line() > 0) {
+    s += ':';
+    s += std::to_string(n.line());
+  }
+  s += ": ";
+  s += n.path();
+  return s;
 }
 
 std::uint64_t parse_guid(const config::YamlNode& n) {

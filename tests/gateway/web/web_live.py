@@ -30,6 +30,17 @@ import time
 SKIP = 77
 
 
+def logged_cycle(path, cycle, wait_s=10.0):
+    """The cycles.jsonl record of `cycle`, waiting for the gateway to write it (a loaded machine
+    may serve a cycle's state before its log line is written); None when it never appears."""
+    deadline = time.monotonic() + wait_s
+    while True:
+        c = read_cycles(path).get(cycle)
+        if c is not None or time.monotonic() > deadline:
+            return c
+        time.sleep(0.1)
+
+
 def http(port, raw, timeout=5.0):
     """Sends raw bytes, returns (status, headers text, body bytes) of the answer."""
     s = socket.create_connection(("127.0.0.1", port), timeout=timeout)
@@ -176,10 +187,7 @@ def main():
         try:
             state = json.loads(body)
             c = state["cycle"]
-            logged = read_cycles(cycles_path).get(c["cycle"])
-            if logged is None:
-                time.sleep(0.2)
-                logged = read_cycles(cycles_path).get(c["cycle"])
+            logged = logged_cycle(cycles_path, c["cycle"])
             if logged != c:
                 problems.append(f"state.json cycle {c['cycle']} differs from cycles.jsonl: {c} vs {logged}")
             # The scene comes only when the gateway had time to spare (else null): ask again.
@@ -203,8 +211,13 @@ def main():
             st, _, _ = http(web_port, raw)
             if st != want:
                 problems.append(f"{raw[:40]!r}...: status {st}, expected {want}")
-        time.sleep(1.0)
-        n_after = len(read_cycles(cycles_path))
+        # A loaded debug build may take a second or more per cycle: wait up to 15 s for one more.
+        n_after = n_before
+        for _ in range(150):
+            time.sleep(0.1)
+            n_after = len(read_cycles(cycles_path))
+            if n_after > n_before:
+                break
         # A gateway blocked on the silent client would not cycle at all (it never sends).
         if n_after <= n_before:
             problems.append(f"the gateway stalled while a client sent nothing: {n_before} -> {n_after} cycles")
@@ -233,7 +246,7 @@ def main():
             problems.append("no #distance with a cycle in the page's DOM: " + dom.stdout[:300] + dom.stderr[-500:])
         else:
             cyc, value, text = int(m.group(1)), m.group(2), m.group(3)
-            logged = read_cycles(cycles_path).get(cyc)
+            logged = logged_cycle(cycles_path, cyc)
             if logged is None:
                 problems.append(f"the page shows cycle {cyc}, absent from cycles.jsonl")
             else:
