@@ -68,7 +68,8 @@ TEST(Http, MalformedRequestLines) {
   };
   for (const char* b : bad)
     EXPECT_EQ(parse(b).status, S::kBad) << b;
-  EXPECT_EQ(parse(std::string("GET /\0 HTTP/1.1\r\n\r\n", 21)).status, S::kBad);
+  constexpr char nul_inside[] = "GET /\0 HTTP/1.1\r\n\r\n";  // a NUL in the target
+  EXPECT_EQ(parse(std::string(nul_inside, sizeof nul_inside - 1)).status, S::kBad);
   EXPECT_EQ(parse(std::string("GET /\0", 6)).status, S::kBad);  // NUL before the end
 }
 

@@ -118,11 +118,16 @@ def main():
 
     try:
         # stdbuf: the gateway's log reaches a pipe only at exit otherwise (stdio block buffering).
+        # stdbuf works by LD_PRELOAD; under AddressSanitizer that library then comes before the
+        # ASan runtime, which ASan refuses unless told the order does not matter here.
+        env = dict(os.environ)
+        env["ASAN_OPTIONS"] = ":".join(o for o in (env.get("ASAN_OPTIONS", ""),
+                                                   "verify_asan_link_order=0") if o)
         g = subprocess.Popen(["stdbuf", "-oL", gw, "--config", path, "--can-fd", str(a.fileno()), "--web", "127.0.0.1:0",
                               "--cycles-jsonl", cycles_path, "--snapshots-jsonl", snaps_path,
                               "--snapshot-every", "50", "--duration", "600"],
                              pass_fds=[a.fileno()], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                             text=True)
+                             text=True, env=env)
         procs.append(g)
         a.close()
         # Its log through a pipe (a file would be block-buffered), copied to WORKDIR/gateway.log.
