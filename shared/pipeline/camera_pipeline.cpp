@@ -239,6 +239,9 @@ struct CameraPipeline::Impl {
   // Depth: the blind layer behind the foreground thresholds (blind_layer.hpp), static unseen
   // pieces recomputed whenever the thresholds change; empty before finish_learning().
   std::optional<BlindLayer> blind_layer;
+  // Set when a static unseen piece found no slot (hull_ptrs is sized so that this cannot happen):
+  // the frame is then degraded and its distance 0, never a piece silently left out.
+  bool static_truncated = false;
   std::size_t static_pieces() const {
     return outside.pieces().size() + (blind_layer ? blind_layer->pieces().size() : 0);
   }
@@ -273,20 +276,21 @@ struct CameraPipeline::Impl {
 
 std::size_t CameraPipeline::Impl::append_outside(std::size_t hull_count) {
   std::size_t n = hull_count;
-  for (const geo::Polytope* piece : outside.pieces()) {
-    if (n >= hull_ptrs.size()) break;
-    hull_ptrs[n] = piece;
-    kinds[n] = wire::ObjectKind::kUnseen;
-    ++n;
-  }
-  if (blind_layer) {  // principle 1: what the segmentation cannot see counts as occupied
-    for (const geo::Polytope* piece : blind_layer->pieces()) {
-      if (n >= hull_ptrs.size()) break;
+  static_truncated = false;
+  auto append = [&](std::span<const geo::Polytope* const> pieces) {
+    for (const geo::Polytope* piece : pieces) {
+      if (n >= hull_ptrs.size()) {
+        static_truncated = true;
+        return;
+      }
       hull_ptrs[n] = piece;
       kinds[n] = wire::ObjectKind::kUnseen;
       ++n;
     }
-  }
+  };
+  append(outside.pieces());
+  // Principle 1: what the segmentation cannot see counts as occupied.
+  if (blind_layer) append(blind_layer->pieces());
   return n;
 }
 
@@ -481,7 +485,7 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
   d.frame = r.info;
   // The space outside this camera's view volume counts as occupied (unseen).
   const std::size_t n = append_outside(hull_count);
-  if (!build_safety_zone(g, settings.safety_margin_m, zone)) {
+  if (static_truncated || !build_safety_zone(g, settings.safety_margin_m, zone)) {
     d.distance = 0.0f;
     r.info.flags |= wire::frame_flag::kDegraded;
     d.frame = r.info;
@@ -562,6 +566,8 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
     // Blind-layer pieces merged into bigger ones (a superset): visible on every occupancy.
     if (occupancy_n != static_cast<std::size_t>(-1) && blind_layer && blind_layer->overflow())
       overflow = true;
+    if (occupancy_n != static_cast<std::size_t>(-1) && static_truncated)
+      r.info.flags |= wire::frame_flag::kDegraded;
     if (overflow) {
       r.info.flags |= wire::frame_flag::kCapacityOverflow;
       ++counters.overflow_frames;
