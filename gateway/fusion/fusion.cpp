@@ -139,8 +139,12 @@ struct Candidate {
   double distance = 0.0;
   geo::Vec3 robot_point = geo::Vec3::Zero();
   geo::Vec3 object_point = geo::Vec3::Zero();
-  bool has_point = false;
   bool unseen = false;
+  // The closest *detected* object (unseen space left out): the evidence this candidate gives
+  // against another's shadow in the plausibility check.
+  bool has_detected = false;
+  double detected_distance = 0.0;
+  geo::Vec3 detected_point = geo::Vec3::Zero();
   double tol = 0.0;                      // growth of its age (plausibility tolerance)
   std::uint16_t id = kFusedGroup;        // camera id or kFusedGroup
   std::size_t report = 0;                // level 5: its camera report
@@ -644,8 +648,11 @@ void Fusion::Impl::distance_fusion(const FusionInput& in) {
     c.distance = report.fused_distance;
     c.robot_point = report.fused_robot_point;
     c.object_point = report.fused_object_point;
-    c.has_point = std::isfinite(report.fused_distance);
     c.unseen = report.fused_unseen_only;
+    // Only the overall closest fused piece is known: it is evidence when something detected it.
+    c.has_detected = std::isfinite(report.fused_distance) && !c.unseen;
+    c.detected_distance = c.distance;
+    c.detected_point = c.object_point;
     c.id = kFusedGroup;
   }
   const std::size_t nrep = report.cameras.size();
@@ -688,8 +695,15 @@ void Fusion::Impl::distance_fusion(const FusionInput& in) {
     c.distance = d;
     c.robot_point = {md.robot_point.x, md.robot_point.y, md.robot_point.z};
     c.object_point = {md.object_point.x, md.object_point.y, md.object_point.z};
-    c.has_point = !no_object && c.object_point.allFinite();
     c.unseen = (md.flags & wire::distance_flag::kUnseenSpaceClosest) != 0;
+    c.detected_point = {md.detected_point.x, md.detected_point.y, md.detected_point.z};
+    c.has_detected = !no_object && (md.flags & wire::distance_flag::kNoDetectedObject) == 0 &&
+                     c.detected_point.allFinite();
+    // Aged like the distance; never below it (a NaN reads as 0: the strongest evidence).
+    double dd = static_cast<double>(md.detected_distance);
+    if (!(dd >= 0.0)) dd = 0.0;
+    if (std::isfinite(dd)) dd = std::max(0.0, dd - r->growth_m);
+    c.detected_distance = dd;
     c.tol = r->growth_m;
     c.id = cd.camera_id;
     c.report = static_cast<std::size_t>(r - reports.data());
@@ -697,18 +711,19 @@ void Fusion::Impl::distance_fusion(const FusionInput& in) {
     r->use = CameraUse::kPlausible;
   }
 
-  // Principle 2: a candidate whose shadow or blind space holds another's closest point, where
-  // that point is closer than the candidate's own distance.
+  // Principle 2: a candidate whose shadow or blind space holds another's closest detected
+  // point, where that point is closer than the candidate's own distance. Unseen space is no
+  // evidence: what j cannot see in i's shadow nobody sees (FUSION.md, "Plausibility").
   for (std::size_t i = 0; i < nc; ++i) {
     Candidate& ci = candidates[i];
     for (std::size_t j = 0; j < nc && ci.plausible; ++j) {
       const Candidate& cj = candidates[j];
       // Only a closer claim matters: if j's point is no closer than i's distance, i's missing
       // it does not make i's distance too large for it.
-      if (i == j || !cj.has_point || !(cj.distance < ci.distance)) continue;
+      if (i == j || !cj.has_detected || !(cj.detected_distance < ci.distance)) continue;
       const double tol = ci.tol + cj.tol + kContainTol;
-      const bool hides = ci.occ == nullptr ? group_hides(cj.object_point, tol)
-                                           : camera_hides(*ci.occ, cj.object_point, tol);
+      const bool hides = ci.occ == nullptr ? group_hides(cj.detected_point, tol)
+                                           : camera_hides(*ci.occ, cj.detected_point, tol);
       if (hides) {
         ci.plausible = false;
         if (ci.occ != nullptr) {

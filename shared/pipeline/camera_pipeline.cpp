@@ -501,21 +501,45 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
     return;
   }
   d.object_count = static_cast<std::uint16_t>(std::min(zd.objects, 0xFFFF));
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   if (zd.object < 0) {
-    d.distance = std::numeric_limits<float>::infinity();
-    d.flags |= wire::distance_flag::kNoObject;
+    d.distance = kInf;
+    d.detected_distance = kInf;
+    d.flags |= wire::distance_flag::kNoObject | wire::distance_flag::kNoDetectedObject;
     return;
   }
-  // Rounded down to float: never reports more than the computed distance.
-  float dist = static_cast<float>(zd.distance);
-  if (static_cast<double>(dist) > zd.distance) dist = std::nextafter(dist, 0.0f);
-  d.distance = std::max(dist, 0.0f);
-  d.robot_point = {static_cast<float>(zd.robot_point.x()), static_cast<float>(zd.robot_point.y()),
-                   static_cast<float>(zd.robot_point.z())};
-  d.object_point = {static_cast<float>(zd.object_point.x()),
-                    static_cast<float>(zd.object_point.y()),
-                    static_cast<float>(zd.object_point.z())};
-  if (zd.unseen) d.flags |= wire::distance_flag::kUnseenSpaceClosest;
+  // Rounded down to float: never reports more than the computed distance (monotone, so the
+  // detected distance stays >= the overall one).
+  auto down = [](double v) {
+    float f = static_cast<float>(v);
+    if (static_cast<double>(f) > v) f = std::nextafter(f, 0.0f);
+    return std::max(f, 0.0f);
+  };
+  auto point = [](const geo::Vec3& p) {
+    return wire::Point3f{static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z())};
+  };
+  d.distance = down(zd.distance);
+  d.robot_point = point(zd.robot_point);
+  d.object_point = point(zd.object_point);
+  d.detected_distance = d.distance;
+  d.detected_point = d.object_point;
+  if (!zd.unseen) return;
+  d.flags |= wire::distance_flag::kUnseenSpaceClosest;
+  // Unseen space is closest: the closest detected object too, for the gateway's plausibility
+  // check (a camera's unseen space is no evidence of an object in another camera's shadow).
+  const ZoneDistance zdet =
+      minimum_distance(zone, std::span<const geo::Polytope* const>(hull_ptrs.data(), n),
+                       std::span<const wire::ObjectKind>(kinds.data(), n), true);
+  if (!zdet.valid) return;  // keep the unseen point as the evidence (as before this field)
+  if (zdet.object < 0) {
+    d.detected_distance = kInf;
+    d.detected_point = {};
+    d.flags |= wire::distance_flag::kNoDetectedObject;
+    return;
+  }
+  d.detected_distance = std::max(down(zdet.distance), d.distance);
+  d.detected_point = point(zdet.object_point);
 }
 
 const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFrame* bf,

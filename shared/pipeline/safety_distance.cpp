@@ -122,7 +122,7 @@ bool build_safety_zone(const robot::RobotGeometry& g, double margin_m, SafetyZon
 }
 
 ZoneDistance minimum_distance(const SafetyZone& zone, std::span<const geo::Polytope* const> objects,
-                              std::span<const wire::ObjectKind> kinds) {
+                              std::span<const wire::ObjectKind> kinds, bool detected_only) {
   if (!zone.valid || zone.count < 1 || zone.count > robot::kMaxPrimitives)
     return invalid_result(-1);
   if (!kinds.empty() && kinds.size() != objects.size()) return invalid_result(-1);
@@ -148,7 +148,10 @@ ZoneDistance minimum_distance(const SafetyZone& zone, std::span<const geo::Polyt
     std::size_t n = 0;
     for (std::size_t i = first; i < last; ++i) {
       const geo::Polytope& obj = *objects[i];
-      if (kind_of(i) == wire::ObjectKind::kRobot || obj.empty()) continue;
+      const wire::ObjectKind kind = kind_of(i);
+      if (kind == wire::ObjectKind::kRobot || obj.empty() ||
+          (detected_only && kind == wire::ObjectKind::kUnseen))
+        continue;
       ++best.objects;
       const geo::Aabb box = obj.bounds();
       double smallest = kInf;

@@ -81,10 +81,12 @@ inline constexpr std::size_t kSortChunk = 64;
 
 // C.b: the smallest distance between the zone and the objects. kinds[i] is the kind of
 // objects[i] (empty: all kDetected); kRobot entries (the robot's own virtual detections) and
-// empty polytopes are skipped. O(N (V + P log P) + E * GJK) for N objects of up to V vertices,
-// P primitives and E evaluated pairs (at most N P; a GJK query is O(iterations x V)). No heap
-// (about 10 KB of stack for one chunk's bounds).
+// empty polytopes are skipped, and with detected_only also kUnseen ones (the closest detected
+// object alone, for the gateway's plausibility check). O(N (V + P log P) + E * GJK) for N objects
+// of up to V vertices, P primitives and E evaluated pairs (at most N P; a GJK query is O(iterations
+// x V)). No heap (about 10 KB of stack for one chunk's bounds).
 ZoneDistance minimum_distance(const SafetyZone& zone, std::span<const geo::Polytope* const> objects,
-                              std::span<const wire::ObjectKind> kinds = {});
+                              std::span<const wire::ObjectKind> kinds = {},
+                              bool detected_only = false);
 
 }  // namespace vigil::pipeline

@@ -11,10 +11,21 @@ bool finite(const Point3f& p) {
 }
 
 bool valid_distance(const MinimumDistance& d) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   const bool none = (d.flags & distance_flag::kNoObject) != 0;
-  const bool distance_ok = none ? d.distance == std::numeric_limits<float>::infinity()
-                                : std::isfinite(d.distance) && d.distance >= 0.0f;
-  return distance_ok && finite(d.robot_point) && finite(d.object_point);
+  const bool no_detected = (d.flags & distance_flag::kNoDetectedObject) != 0;
+  const bool distance_ok =
+      none ? d.distance == kInf : std::isfinite(d.distance) && d.distance >= 0.0f;
+  // The detected minimum is one of the objects the overall minimum was taken over; when unseen
+  // space is not the closest, it is the overall minimum itself.
+  const bool unseen = (d.flags & distance_flag::kUnseenSpaceClosest) != 0;
+  const bool detected_ok = no_detected ? d.detected_distance == kInf && (none || unseen)
+                                       : std::isfinite(d.detected_distance) && !none &&
+                                             d.detected_distance >= d.distance &&
+                                             (unseen || (d.detected_distance == d.distance &&
+                                                         d.detected_point == d.object_point));
+  return distance_ok && detected_ok && finite(d.robot_point) && finite(d.object_point) &&
+         finite(d.detected_point);
 }
 
 void write_point(ByteWriter& w, const Point3f& p) {
@@ -49,6 +60,8 @@ Result<std::size_t> encode_minimum_distance(const MinimumDistance& d, std::span<
   write_point(w, d.object_point);
   w.u16(d.flags);
   w.u16(d.object_count);
+  w.f32(d.detected_distance);
+  write_point(w, d.detected_point);
   if (!w.ok()) return {0, Error::kNoSpace};
   return {w.size(), Error::kOk};
 }
@@ -62,6 +75,8 @@ Error decode_minimum_distance(std::span<const std::byte> payload, MinimumDistanc
   d.object_point = read_point(r);
   d.flags = r.u16();
   d.object_count = r.u16();
+  d.detected_distance = r.f32();
+  d.detected_point = read_point(r);
   if (Error e = finish(r); e != Error::kOk) return e;
   if ((d.flags & ~distance_flag::kDefined) != 0) return Error::kReservedNonZero;
   if (!valid_distance(d)) return Error::kBadValue;

@@ -15,7 +15,10 @@ namespace distance_flag {
 inline constexpr std::uint16_t kUnseenSpaceClosest = 1u << 0;
 // Nothing occupied in this camera's monitored volume: distance is +infinity.
 inline constexpr std::uint16_t kNoObject = 1u << 1;
-inline constexpr std::uint16_t kDefined = kUnseenSpaceClosest | kNoObject;
+// No detected object (only unseen space, or nothing): detected_distance is +infinity. Set
+// whenever kNoObject is.
+inline constexpr std::uint16_t kNoDetectedObject = 1u << 2;
+inline constexpr std::uint16_t kDefined = kUnseenSpaceClosest | kNoObject | kNoDetectedObject;
 }  // namespace distance_flag
 
 struct MinimumDistance {
@@ -25,10 +28,18 @@ struct MinimumDistance {
   Point3f object_point;     // closest occupied point (workcell frame, metres)
   std::uint16_t flags = 0;  // distance_flag bits
   std::uint16_t object_count = 0;  // unknown objects the minimum was taken over
+  // The closest *detected* unknown object alone (unseen space left out): what the gateway's
+  // plausibility check (principle 2) compares with other cameras' shadows; a camera's unseen
+  // space is no evidence of an object. >= distance; +inf exactly when kNoDetectedObject is set
+  // (then detected_point is 0). Equal to distance / object_point when kUnseenSpaceClosest is not
+  // set.
+  float detected_distance = 0.0f;
+  Point3f detected_point;
   friend bool operator==(const MinimumDistance&, const MinimumDistance&) = default;
 };
-inline constexpr std::size_t kMinimumDistanceSize = 44;
-static_assert(kMinimumDistanceSize == kFrameInfoSize + 4 + 2 * kPoint3fSize + 2 + 2);
+inline constexpr std::size_t kMinimumDistanceSize = 60;
+static_assert(kMinimumDistanceSize ==
+              kFrameInfoSize + 4 + 2 * kPoint3fSize + 2 + 2 + 4 + kPoint3fSize);
 
 namespace status_flag {
 inline constexpr std::uint16_t kDegraded = 1u << 0;

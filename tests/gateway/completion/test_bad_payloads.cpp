@@ -167,6 +167,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
   {
     wire::MinimumDistance d;
     d.distance = 1.0f;
+    d.detected_distance = 1.0f;
     std::vector<std::byte> out(wire::kMinimumDistanceSize);
     ASSERT_TRUE(wire::encode_minimum_distance(d, out).ok());
     expect_safe(c, c.complete(wire::PayloadType::kMinimumDistance, out, 1, nullptr), s.volume,

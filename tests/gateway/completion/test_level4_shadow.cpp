@@ -31,6 +31,7 @@ std::vector<std::byte> distance_payload(const Rig& rig) {
   d.frame.camera = kind_of(rig);
   d.frame.robot_state_sequence = rig.joints.sequence;
   d.distance = 1.0f;
+  d.detected_distance = 1.0f;
   std::vector<std::byte> out(wire::kMinimumDistanceSize);
   EXPECT_TRUE(wire::encode_minimum_distance(d, out).ok());
   return out;

@@ -42,6 +42,8 @@ TEST(FusionAllocations, RunAllocatesNothing) {
     dist[k].capture_ns = cams[4 + k].capture_ns;
     dist[k].distance.distance = 0.5f + static_cast<float>(k);
     dist[k].distance.object_point = {1.0f, static_cast<float>(k), 1.0f};
+    dist[k].distance.detected_distance = dist[k].distance.distance;
+    dist[k].distance.detected_point = dist[k].distance.object_point;
   }
   const pipeline::SafetyZone zone = test::sphere_zone({0, 0, 1.2}, 0.3);
   FusionInput in;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "gateway/fusion/fusion.hpp"
@@ -246,13 +247,33 @@ TEST(Fusion, TimeGrowthKeepsAMovingSphereInside) {
               r.distance, without);
 }
 
+wire::Point3f point3f(const geo::Vec3& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+
+// A level-5 camera's result whose closest point is a detected object.
 CameraDistance level5(std::uint16_t id, double d, const geo::Vec3& object, std::uint64_t t = 0) {
   CameraDistance cd;
   cd.camera_id = id;
   cd.capture_ns = t;
   cd.distance.distance = static_cast<float>(d);
-  cd.distance.object_point = {static_cast<float>(object.x()), static_cast<float>(object.y()),
-                              static_cast<float>(object.z())};
+  cd.distance.object_point = point3f(object);
+  cd.distance.detected_distance = cd.distance.distance;
+  cd.distance.detected_point = cd.distance.object_point;
+  return cd;
+}
+
+// Its closest point is unseen space; its closest detected object is at detected_d (+inf: none).
+CameraDistance level5_unseen(std::uint16_t id, double d, const geo::Vec3& unseen, double detected_d,
+                             const geo::Vec3& detected) {
+  CameraDistance cd = level5(id, d, unseen);
+  cd.distance.flags = wire::distance_flag::kUnseenSpaceClosest;
+  cd.distance.detected_distance = static_cast<float>(detected_d);
+  cd.distance.detected_point = point3f(detected);
+  if (!std::isfinite(detected_d)) {
+    cd.distance.flags |= wire::distance_flag::kNoDetectedObject;
+    cd.distance.detected_point = {};
+  }
   return cd;
 }
 
@@ -291,6 +312,48 @@ TEST(Fusion, Level5CameraWhoseShadowHoldsTheOtherClosestPointIsExcluded) {
       EXPECT_EQ(r.cameras[0].use, CameraUse::kPlausible);
       EXPECT_EQ(r.cameras[1].use, CameraUse::kChosen);
     }
+  }
+}
+
+// Principle 2's evidence is a detected object: A's closest point is unseen space inside B's
+// shadow (A cannot see there, nor can B: nobody can), which does not refute B; A's closest
+// detected object inside B's shadow, closer than B's distance, does.
+TEST(Fusion, OnlyADetectedObjectInAShadowMakesItsCameraImplausible) {
+  const pipeline::SafetyZone zone = test::sphere_zone({0, 0, 1}, 0.3);
+  const geo::Vec3 in_b_shadow(1.3, 0, 1), elsewhere(0, -1.5, 1), pb(0, 2.3, 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    CameraDistance a;
+    bool b_chosen;
+  };
+  const Case cases[] = {
+      {level5_unseen(1, 1.0, in_b_shadow, inf, {}), true},          // only unseen space
+      {level5_unseen(1, 1.0, in_b_shadow, 1.5, elsewhere), true},   // detected outside B's shadow
+      {level5_unseen(1, 1.0, elsewhere, 1.5, in_b_shadow), false},  // detected inside, closer
+      {level5_unseen(1, 1.0, elsewhere, 2.5, in_b_shadow), true},   // inside, but not closer
+      {level5(1, 1.0, in_b_shadow), false},                         // detected closest (as before)
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    std::vector<TestCamera> cams(2);
+    cams[0].id = 1;
+    cams[0].level = 5;
+    cams[0].add(box({-1, -1, 0}, {-0.3, 1, 2}), PieceKind::kRobotShadow);
+    cams[1].id = 2;
+    cams[1].level = 5;
+    cams[1].add(box({0.3, -0.5, 0.5}, {2, 0.5, 1.5}), PieceKind::kRobotShadow);
+    const auto occ = occupancies(cams);
+    const CameraDistance dist[] = {c.a, level5(2, 2.0, pb)};
+    FusionInput in = input_for(occ, zone);
+    in.distances = dist;
+    Fusion f(test::test_config());
+    const FusionReport& r = f.run(in);
+    ASSERT_EQ(r.cameras.size(), 2u);
+    EXPECT_EQ(r.camera_id, c.b_chosen ? 2 : 1) << "case " << k;
+    EXPECT_DOUBLE_EQ(r.distance, c.b_chosen ? 2.0 : 1.0) << "case " << k;
+    EXPECT_EQ(r.cameras[1].use, c.b_chosen ? CameraUse::kChosen : CameraUse::kImplausible)
+        << "case " << k;
+    ++k;
   }
 }
 

@@ -38,6 +38,7 @@ struct Camera {
     wire::MinimumDistance m;
     m.frame.camera = wire::CameraKind::kDepth;
     m.distance = d;
+    m.detected_distance = d;
     const auto n = wire::encode_minimum_distance(m, sender.payload_area());
     ASSERT_TRUE(n.ok());
     ASSERT_TRUE(sender.send(*link, wire::PayloadType::kMinimumDistance, n.value, now, now));

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "shared/pipeline/camera_pipeline.hpp"
 #include "shared/pipeline/level_payload.hpp"
+#include "shared/pipeline/safety_distance.hpp"
+#include "shared/robot/kinematic_model.hpp"
 #include "shared/wire/payload.hpp"
 #include "shared/wire/payload_objects.hpp"
 #include "shared/wire/payload_status.hpp"
@@ -106,6 +109,58 @@ TEST(CameraPipeline, Level5DistanceNeverExceedsTruthOnTheDemo) {
     EXPECT_GT(finite, 0) << "camera " << c;
     std::printf("camera %zu: level-5 distance / true distance at most %.3f\n", c, max_ratio);
   }
+}
+
+// The closest detected object (for the gateway's plausibility check) in every frame: the
+// brute-force minimum over the frame's kDetected hulls, each measured alone; equal to the overall
+// distance when a detected object is closest, never below it.
+TEST(CameraPipeline, Level5ReportsTheClosestDetectedObjectApart) {
+  int unseen_closest = 0, frames = 0;
+  double gap_sum = 0.0;
+  for (std::size_t c = 0; c < 4; ++c) {
+    Rig rig(c, 5);
+    const double fps = rig.cam.fps();
+    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(20 * fps); k += (c < 2 ? 20 : 60)) {
+      const FrameResult& r = rig.step(k);
+      ASSERT_TRUE(r.ok);
+      const wire::MinimumDistance& d = r.distance;
+      ++frames;
+      // The oracle: the zone at the true robot state, each detected hull on its own.
+      robot::LinkPoses poses;
+      robot::RobotGeometry g;
+      const auto q = rig.world.joint_state();
+      ASSERT_TRUE(robot::forward_kinematics(rig.world.robot_model(), q, poses));
+      ASSERT_TRUE(robot::world_geometry(rig.world.robot_model(), poses, g));
+      SafetyZone zone;
+      ASSERT_TRUE(build_safety_zone(g, 0.0, zone));
+      const Occupancy& occ = rig.pipe->occupancy();
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < occ.hulls.size(); ++i) {
+        if (occ.kinds[i] != wire::ObjectKind::kDetected || occ.hulls[i]->empty()) continue;
+        const ZoneDistance one = minimum_distance(zone, std::span(&occ.hulls[i], 1));
+        ASSERT_TRUE(one.valid);
+        best = std::min(best, one.distance);
+      }
+      const bool none = (d.flags & wire::distance_flag::kNoDetectedObject) != 0;
+      EXPECT_EQ(none, !std::isfinite(best)) << "camera " << c << " frame " << k;
+      EXPECT_GE(d.detected_distance, d.distance);
+      if (std::isfinite(best)) {
+        EXPECT_NEAR(d.detected_distance, best, 1e-4) << "camera " << c << " frame " << k;
+        EXPECT_LE(static_cast<double>(d.detected_distance), best + 1e-6);  // rounded down
+      }
+      if ((d.flags & wire::distance_flag::kUnseenSpaceClosest) == 0) {
+        EXPECT_EQ(d.detected_distance, d.distance);
+        EXPECT_EQ(d.detected_point, d.object_point);
+      } else {
+        ++unseen_closest;
+        if (!none) gap_sum += d.detected_distance - d.distance;
+      }
+    }
+  }
+  std::printf(
+      "level 5: unseen space closest in %d of %d frames; detected object then %.3f m "
+      "farther on average\n",
+      unseen_closest, frames, unseen_closest > 0 ? gap_sum / unseen_closest : 0.0);
 }
 
 TEST(CameraPipeline, EveryLevelEncodesAndDecodesToItsResult) {

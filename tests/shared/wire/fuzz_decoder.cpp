@@ -346,6 +346,7 @@ int main(int argc, char** argv) {
   payload_seed(4, encode_hull_vertices(f, objects, pts, buf).value);
   MinimumDistance md;
   md.distance = 0.75f;
+  md.detected_distance = 0.75f;
   payload_seed(5, encode_minimum_distance(md, buf).value);
   payload_seed(6, encode_camera_status(CameraStatus{}, buf).value);
   const double q[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};

@@ -7,7 +7,8 @@ command line, each datagram prefixed by its length as u16 little-endian:
   seq 41: object pixels, depth, 10 x 8 image: object (detected) (1,2,0.5) (3,4,1.5); object
           (unseen, merged) (7,7,0.0);
   seq 43: minimum distance 0.875, robot point (1, 2, 3), object point (-1, 0.5, 0.25), flags 1,
-          object count 2, frame flags 1 (degraded), robot state sequence 9."""
+          object count 2, frame flags 1 (degraded), robot state sequence 9, closest detected
+          object 1.5 at (0.5, -0.5, 1)."""
 import os
 import struct
 import sys
@@ -66,7 +67,8 @@ def main(path):
 
     distance = (frame_info(3, 9, 1, 0) + struct.pack("<f", 0.875) +
                 struct.pack("<fff", 1, 2, 3) + struct.pack("<fff", -1, 0.5, 0.25) +
-                struct.pack("<HH", 1, 2))
+                struct.pack("<HH", 1, 2) + struct.pack("<f", 1.5) +
+                struct.pack("<fff", 0.5, -0.5, 1))
 
     stream = list(reversed(datagrams(message(0, 40, 1000, 2000, raw), 100)))
     stream += datagrams(message(2, 41, 3000, 4000, pixels))

@@ -90,6 +90,8 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
   EXPECT_EQ(d.object_point, (Point3f{-1, 0.5f, 0.25f}));
   EXPECT_EQ(d.flags, distance_flag::kUnseenSpaceClosest);
   EXPECT_EQ(d.object_count, 2);
+  EXPECT_EQ(d.detected_distance, 1.5f);
+  EXPECT_EQ(d.detected_point, (Point3f{0.5f, -0.5f, 1}));
   EXPECT_EQ(d.frame.flags, frame_flag::kDegraded);
   EXPECT_EQ(d.frame.robot_state_sequence, 9u);
 }

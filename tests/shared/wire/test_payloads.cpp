@@ -45,16 +45,20 @@ MinimumDistance example_distance() {
   d.object_point = {-1.0f, 0.5f, 0.0f};
   d.flags = distance_flag::kUnseenSpaceClosest;
   d.object_count = 2;
+  d.detected_distance = 2.0f;
+  d.detected_point = {0.0f, -2.0f, 1.0f};
   return d;
 }
 
 TEST(Payload, MinimumDistanceLayout) {
   const Bytes expected = bytes_of(
-      {0x04, 0x03, 0x02, 0x01, 0x05, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00,  // frame info
-       0x00, 0x00, 0xC0, 0x3F,                                                  // 1.5
-       0x00, 0x00, 0x80, 0x3F, 0x00, 0x00, 0x00, 0x40, 0x00, 0x00, 0x40, 0x40,  // 1 2 3
-       0x00, 0x00, 0x80, 0xBF, 0x00, 0x00, 0x00, 0x3F, 0x00, 0x00, 0x00, 0x00,  // -1 .5 0
-       0x01, 0x00, 0x02, 0x00});                                                // flags, count
+      {0x04, 0x03, 0x02, 0x01, 0x05, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00,    // frame info
+       0x00, 0x00, 0xC0, 0x3F,                                                    // 1.5
+       0x00, 0x00, 0x80, 0x3F, 0x00, 0x00, 0x00, 0x40, 0x00, 0x00, 0x40, 0x40,    // 1 2 3
+       0x00, 0x00, 0x80, 0xBF, 0x00, 0x00, 0x00, 0x3F, 0x00, 0x00, 0x00, 0x00,    // -1 .5 0
+       0x01, 0x00, 0x02, 0x00,                                                    // flags, count
+       0x00, 0x00, 0x00, 0x40,                                                    // detected 2
+       0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0, 0x00, 0x00, 0x80, 0x3F});  // 0 -2 1
   Bytes buf(64);
   const Bytes p = encoded(encode_minimum_distance(example_distance(), buf), buf);
   EXPECT_EQ(p, expected);
@@ -74,8 +78,36 @@ TEST(Payload, MinimumDistanceValues) {
   }
   d.distance = kInf;
   d.flags = distance_flag::kNoObject;  // +inf exactly when nothing is occupied
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);  // a detected object?
+  d.flags = distance_flag::kNoObject | distance_flag::kNoDetectedObject;
+  d.detected_distance = kInf;
   EXPECT_TRUE(encode_minimum_distance(d, buf).ok());
   d.distance = 2.0f;
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
+  // The detected minimum: finite and not below the overall one, or +inf exactly when flagged.
+  d = example_distance();
+  for (float bad : {kNaN, -0.5f, kInf, 1.0f}) {
+    d.detected_distance = bad;
+    EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument) << bad;
+  }
+  d.detected_distance = kInf;
+  d.flags = distance_flag::kUnseenSpaceClosest | distance_flag::kNoDetectedObject;
+  EXPECT_TRUE(encode_minimum_distance(d, buf).ok());  // only unseen space in view
+  d.detected_distance = 2.0f;
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
+  d = example_distance();
+  d.detected_point.z = kInf;
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
+  // A detected object closest (bit 0 clear): the detected fields repeat distance and point.
+  d = example_distance();
+  d.flags = 0;
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
+  d.detected_distance = d.distance;
+  EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
+  d.detected_point = d.object_point;
+  EXPECT_TRUE(encode_minimum_distance(d, buf).ok());
+  d.flags = distance_flag::kNoDetectedObject;  // contradicts bit 0 clear
+  d.detected_distance = kInf;
   EXPECT_EQ(encode_minimum_distance(d, buf).error, Error::kBadArgument);
   d = example_distance();
   d.object_point.y = kNaN;
@@ -98,6 +130,12 @@ TEST(Payload, MinimumDistanceValues) {
   p = good;
   store_u16(p.data() + 40, 0x8000);
   EXPECT_EQ(decode_minimum_distance(p, out), Error::kReservedNonZero);
+  p = good;
+  store_f32(p.data() + 44, 1.0f);  // detected below the overall minimum
+  EXPECT_EQ(decode_minimum_distance(p, out), Error::kBadValue);
+  p = good;
+  store_f32(p.data() + 52, kNaN);  // detected point
+  EXPECT_EQ(decode_minimum_distance(p, out), Error::kBadValue);
   p = good;
   store_u16(p.data() + 8, 0x0100);  // undefined frame flag
   EXPECT_EQ(decode_minimum_distance(p, out), Error::kReservedNonZero);

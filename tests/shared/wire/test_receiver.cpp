@@ -239,6 +239,7 @@ TEST(Receiver, Delay) {
   Bytes m(kMessageHeaderSize + kMinimumDistanceSize);
   MinimumDistance d;
   d.distance = 1.0f;
+  d.detected_distance = 1.0f;
   encode_minimum_distance(d, payload_area(m));
   Sender s(3, 1, 4);
   ASSERT_TRUE(s.seal(PayloadType::kMinimumDistance, 0, now - 41 * kMs, now - 1 * kMs, m,

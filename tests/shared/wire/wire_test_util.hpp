@@ -46,6 +46,8 @@ inline Bytes distance_message(std::uint16_t source, std::uint32_t session, std::
   d.distance = distance;
   d.robot_point = {0.1f, 0.2f, 0.3f};
   d.object_point = {1.0f, 2.0f, 3.0f};
+  d.detected_distance = distance;
+  d.detected_point = d.object_point;
   const Result<std::size_t> p = encode_minimum_distance(d, payload_area(m));
   EXPECT_TRUE(p.ok());
   MessageHeader h;
