@@ -34,6 +34,12 @@ fusion::PieceKind piece_kind(wire::ObjectKind k) {
   return fusion::PieceKind::kUnknown;
 }
 
+// The amplitude of a rebuilt foreground pixel the camera did not list (levels 2, 3: a reduced
+// object's filled silhouette): classify_robot_depth's tolerance at an amplitude >= 1 is exactly
+// its fixed-sigma fallback, the narrowest it has (amplitude 0 would be the widest, 1 m: a pixel
+// that far in front of the robot would count as robot). The conservative reading.
+constexpr float kNoAmplitude = 1.0f;
+
 CompletionError from_wire(wire::Error e) {
   return e == wire::Error::kCapacity ? CompletionError::kCapacity : CompletionError::kMalformed;
 }
@@ -136,6 +142,8 @@ CameraCompleter::CameraCompleter(std::uint16_t camera_id, const cam::CameraModel
   if (depth_) {
     valid_.assign(pixel_count_, 0);
     zero_range_.assign(pixel_count_, 0.0f);
+    amplitude_.assign(pixel_count_, kNoAmplitude);
+    sample_amplitude_.assign(capacity_.max_pixels, 0.0f);
   } else {
     bayer_.assign(pixel_count_, 0);
   }
@@ -179,14 +187,17 @@ int CameraCompleter::learning_frames() const {
 bool CameraCompleter::learn(std::span<const std::byte> raw_payload) {
   wire::RawImageInfo info;
   const wire::Error e =
-      depth_ ? wire::decode_raw_image(raw_payload, image_limits_, info, range_, valid_, {})
-             : wire::decode_raw_image(raw_payload, image_limits_, info, {}, {}, bayer_);
+      depth_
+          ? wire::decode_raw_image(raw_payload, image_limits_, info, range_, valid_, amplitude_, {})
+          : wire::decode_raw_image(raw_payload, image_limits_, info, {}, {}, bayer_);
   CompletionError ce = CompletionError::kOk;
   if (e != wire::Error::kOk) {
     ce = from_wire(e);
   } else if (info.frame.camera != (depth_ ? wire::CameraKind::kDepth : wire::CameraKind::kColour)) {
     ce = CompletionError::kWrongCameraKind;
-  } else if (info.width != width_ || info.height != height_) {
+  } else if (info.width != width_ || info.height != height_ ||
+             (counters_.learned_frames > 0 && info.has_amplitude != learned_amplitude_)) {
+    // Every training frame with amplitude, or none (the learner's rule; refused, not thrown).
     ce = CompletionError::kShapeMismatch;
   } else if ((info.frame.flags & wire::frame_flag::kDegraded) != 0 || pipe_->background_learned() ||
              pipe_->learning_done()) {
@@ -198,7 +209,10 @@ bool CameraCompleter::learn(std::span<const std::byte> raw_payload) {
     return false;
   }
   if (depth_) {
-    pipe_->learn(pipeline::DepthFrame{width_, height_, range_, valid_, {}});
+    learned_amplitude_ = info.has_amplitude;
+    pipe_->learn(pipeline::DepthFrame{
+        width_, height_, range_, valid_,
+        info.has_amplitude ? std::span<const float>(amplitude_) : std::span<const float>{}});
   } else {
     pipe_->learn(pipeline::BayerFrame{width_, height_, bayer_});
   }
@@ -377,7 +391,7 @@ const fusion::CameraOccupancy& CameraCompleter::complete_raw(std::span<const std
   segmentation_ = {};
   wire::RawImageInfo info;
   const wire::Error e =
-      depth_ ? wire::decode_raw_image(payload, image_limits_, info, range_, valid_, {})
+      depth_ ? wire::decode_raw_image(payload, image_limits_, info, range_, valid_, amplitude_, {})
              : wire::decode_raw_image(payload, image_limits_, info, {}, {}, bayer_);
   if (e != wire::Error::kOk) return safe_state(0, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
@@ -390,10 +404,14 @@ const fusion::CameraOccupancy& CameraCompleter::complete_raw(std::span<const std
   // computed there): every ray unseen.
   const bool corrupt = (info.frame.flags & wire::frame_flag::kDegraded) != 0;
   const pipeline::FrameMeta meta = meta_for(capture_ns, corrupt);
+  // The amplitude feeds A.a's amplitude cue (a background learned with amplitude refuses a frame
+  // without: the safe state) and B.a's noise model, as at the camera.
+  const std::span<const float> amplitude =
+      info.has_amplitude ? std::span<const float>(amplitude_) : std::span<const float>{};
   const pipeline::FrameResult& r =
-      depth_
-          ? pipe_->complete(pipeline::DepthFrame{width_, height_, range_, valid_, {}}, meta, robot)
-          : pipe_->complete(pipeline::BayerFrame{width_, height_, bayer_}, meta, robot);
+      depth_ ? pipe_->complete(pipeline::DepthFrame{width_, height_, range_, valid_, amplitude},
+                               meta, robot)
+             : pipe_->complete(pipeline::BayerFrame{width_, height_, bayer_}, meta, robot);
   return from_pipeline(0, capture_ns, r);
 }
 
@@ -404,7 +422,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_segmentation(
   segmentation_ = {};
   wire::SegmentationInfo info;
   const wire::Error e =
-      depth_ ? wire::decode_segmentation(payload, image_limits_, info, mask_, range_, valid_)
+      depth_ ? wire::decode_segmentation(payload, image_limits_, info, mask_, range_, valid_,
+                                         amplitude_)
              : wire::decode_segmentation(payload, image_limits_, info, mask_, {}, {});
   if (e != wire::Error::kOk) return safe_state(1, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
@@ -423,8 +442,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_segmentation(
   const pipeline::ImageView<const float> range =
       depth_ ? pipeline::ImageView<const float>(width_, height_, range_)
              : pipeline::ImageView<const float>{};
-  const pipeline::FrameResult& r =
-      pipe_->complete(cls, range, meta_for(capture_ns, corrupt), robot);
+  const pipeline::FrameResult& r = pipe_->complete(cls, range, amplitude_view(info.has_amplitude),
+                                                   meta_for(capture_ns, corrupt), robot);
   return from_pipeline(1, capture_ns, r);
 }
 
@@ -497,6 +516,7 @@ void CameraCompleter::fill_silhouette(std::span<const wire::PixelSample> pixels,
       } else if (classes_[i] == kBackground) {
         classes_[i] = kForeground;
         range_[i] = range;
+        if (depth_) amplitude_[i] = kNoAmplitude;
       } else if (classes_[i] == kForeground) {
         range_[i] = (range_[i] > 0.0f && range > 0.0f) ? std::min(range_[i], range) : 0.0f;
       }
@@ -504,9 +524,11 @@ void CameraCompleter::fill_silhouette(std::span<const wire::PixelSample> pixels,
   }
 }
 
-bool CameraCompleter::rebuild_segmentation(std::size_t objects) {
+bool CameraCompleter::rebuild_segmentation(std::size_t objects, bool amplitude) {
   std::fill(classes_.begin(), classes_.end(), kBackground);
   std::fill(range_.begin(), range_.end(), 0.0f);
+  // Only foreground pixels' amplitude matters (B.a); every one gets its listed value below.
+  if (depth_) std::fill(amplitude_.begin(), amplitude_.end(), kNoAmplitude);
   // Pass 0: unseen regions (kInvalid); pass 1: detected objects (and anything else a camera
   // may send: robot-kind objects are re-examined by B.a here) over them.
   for (int pass = 0; pass < 2; ++pass) {
@@ -522,7 +544,8 @@ bool CameraCompleter::rebuild_segmentation(std::size_t objects) {
       }
       const bool detected = !unseen;
       float min_range = std::numeric_limits<float>::infinity();
-      for (const wire::PixelSample& p : px) {
+      for (std::size_t j = 0; j < px.size(); ++j) {
+        const wire::PixelSample& p = px[j];
         const std::size_t i = static_cast<std::size_t>(p.y) * static_cast<std::size_t>(width_) +
                               static_cast<std::size_t>(p.x);
         if (!detected) {
@@ -531,11 +554,15 @@ bool CameraCompleter::rebuild_segmentation(std::size_t objects) {
         }
         const float r = depth_ && std::isfinite(p.range) && p.range > 0.0f ? p.range : 0.0f;
         min_range = r > 0.0f ? std::min(min_range, r) : 0.0f;
+        // The pixel's amplitude as the camera measured it (without: the conservative value).
+        const float a = amplitude ? sample_amplitude_[first - e.count + j] : kNoAmplitude;
         if (classes_[i] == kForeground) {  // in two objects (overflow merge): nearer, 0 sticky
           range_[i] = (range_[i] > 0.0f && r > 0.0f) ? std::min(range_[i], r) : 0.0f;
+          if (depth_) amplitude_[i] = std::max(amplitude_[i], a);  // narrower tolerance
         } else {
           classes_[i] = kForeground;
           range_[i] = r;
+          if (depth_) amplitude_[i] = a;
         }
       }
       if ((e.flags & wire::object_flag::kMerged) != 0) fill_silhouette(px, detected, min_range);
@@ -545,16 +572,22 @@ bool CameraCompleter::rebuild_segmentation(std::size_t objects) {
 }
 
 const fusion::CameraOccupancy& CameraCompleter::from_rebuilt(int level, std::uint64_t capture_ns,
-                                                             std::size_t objects,
+                                                             std::size_t objects, bool amplitude,
                                                              const pipeline::RobotJoints* robot) {
-  if (!rebuild_segmentation(objects))
+  if (!rebuild_segmentation(objects, amplitude))
     return safe_state(level, capture_ns, CompletionError::kShapeMismatch);
   const pipeline::ImageView<const std::uint8_t> cls(width_, height_, classes_);
   const pipeline::ImageView<const float> range =
       depth_ ? pipeline::ImageView<const float>(width_, height_, range_)
              : pipeline::ImageView<const float>{};
-  const pipeline::FrameResult& r = pipe_->complete(cls, range, meta_for(capture_ns, false), robot);
+  const pipeline::FrameResult& r =
+      pipe_->complete(cls, range, amplitude_view(amplitude), meta_for(capture_ns, false), robot);
   return from_pipeline(level, capture_ns, r);
+}
+
+pipeline::ImageView<const float> CameraCompleter::amplitude_view(bool has_amplitude) const {
+  if (!depth_ || !has_amplitude) return {};
+  return pipeline::ImageView<const float>(width_, height_, amplitude_);
 }
 
 const fusion::CameraOccupancy& CameraCompleter::complete_pixels(
@@ -563,14 +596,15 @@ const fusion::CameraOccupancy& CameraCompleter::complete_pixels(
   ++counters_.frames;
   segmentation_ = {};
   wire::ObjectPixelsInfo info;
-  const wire::Error e = wire::decode_object_pixels(payload, pixel_limits_, info, objects_, pixels_);
+  const wire::Error e = wire::decode_object_pixels(payload, pixel_limits_, info, objects_, pixels_,
+                                                   sample_amplitude_);
   if (e != wire::Error::kOk) return safe_state(2, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
   if (!check_frame(info.frame, ce)) return safe_state(2, capture_ns, ce);
   if (info.width != width_ || info.height != height_)
     return safe_state(2, capture_ns, CompletionError::kShapeMismatch);
   frame_ = info.frame;
-  return from_rebuilt(2, capture_ns, info.object_count, robot);
+  return from_rebuilt(2, capture_ns, info.object_count, info.has_amplitude, robot);
 }
 
 const fusion::CameraOccupancy& CameraCompleter::complete_points(
@@ -579,7 +613,9 @@ const fusion::CameraOccupancy& CameraCompleter::complete_points(
   ++counters_.frames;
   segmentation_ = {};
   wire::ObjectPointsInfo info;
-  const wire::Error e = wire::decode_object_points(payload, point_limits_, info, objects_, points_);
+  // One amplitude per pair: the pair's recovered pixel below has the same index.
+  const wire::Error e = wire::decode_object_points(payload, point_limits_, info, objects_, points_,
+                                                   sample_amplitude_);
   if (e != wire::Error::kOk) return safe_state(3, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
   if (!check_frame(info.frame, ce)) return safe_state(3, capture_ns, ce);
@@ -614,7 +650,7 @@ const fusion::CameraOccupancy& CameraCompleter::complete_points(
     }
     entry.count /= 2;
   }
-  return from_rebuilt(3, capture_ns, info.object_count, robot);
+  return from_rebuilt(3, capture_ns, info.object_count, info.has_amplitude, robot);
 }
 
 const fusion::CameraOccupancy& CameraCompleter::complete_hulls(std::span<const std::byte> payload,

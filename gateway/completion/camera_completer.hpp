@@ -4,7 +4,8 @@
 // camera runs, ending in the camera's occupancy (gateway/fusion/occupancy.hpp).
 //
 //   level 0 raw image        A.a here (background learned here, see below), then A.b..B.a
-//   level 1 segmentation     A.b..B.a from the segmentation image (+ range, depth cameras)
+//   level 1 segmentation     A.b..B.a from the segmentation image (+ range and amplitude,
+//                            depth cameras)
 //   level 2 object pixels    the segmentation image rebuilt from the pixels, then as level 1
 //   level 3 object points    each pixel recovered from its points, then as level 2
 //   level 4 hull vertices    each hull rebuilt (hull3d); B.a here: a hull counts as the robot's
@@ -50,8 +51,16 @@
 // Level 0 background: learned only from raw images the caller hands to learn() — frames of the
 // empty cell the service declares as such (commissioning; never during operation, so a person
 // in the cell is never learned), frames flagged degraded refused. Until finish_learning(), a
-// level-0 frame gives the safe state below (error kNotLearned). The gateway receives no
-// amplitude image: its depth segmentation uses range alone.
+// level-0 frame gives the safe state below (error kNotLearned).
+//
+// Amplitude (depth cameras): the payloads of levels 0..3 carry the PMD's amplitude when the
+// camera has it (PROTOCOL.md 5.2, 5.3), and it is used exactly as the camera's process() uses
+// it: level 0's A.a amplitude cue (the background is learned with it; training frames must all
+// have it or all lack it), and B.a's per-pixel range noise at every level. A payload without
+// amplitude (a camera or recording without it) is completed as the camera would process such a
+// frame: range-only A.a, B.a's fixed sigma. Levels 2, 3: each listed pixel has its amplitude;
+// a filled-in pixel of a reduced object gets kNoAmplitude (1: B.a's fixed-sigma tolerance, the
+// narrowest, so such pixels are the last to be explained away as robot).
 //
 // Safe state (bad payload, wrong camera kind, shape mismatch, counts beyond capacity, level 0
 // before learning, level 5 without a robot state, a pool overflow): valid = false and one piece,
@@ -197,11 +206,14 @@ class CameraCompleter {
   // The frame names this camera's kind; else e = kWrongCameraKind.
   bool check_frame(const wire::FrameInfo& f, CompletionError& e) const;
   // Levels 2, 3: objects_/pixels_ into classes_/range_; false: a pixel outside the image.
-  bool rebuild_segmentation(std::size_t objects);
+  // amplitude: sample_amplitude_ holds each pixel's amplitude (into amplitude_).
+  bool rebuild_segmentation(std::size_t objects, bool amplitude);
   void fill_silhouette(std::span<const wire::PixelSample> pixels, bool detected, float range);
   const fusion::CameraOccupancy& from_rebuilt(int level, std::uint64_t capture_ns,
-                                              std::size_t objects,
+                                              std::size_t objects, bool amplitude,
                                               const pipeline::RobotJoints* robot);
+  // amplitude_ as an image when the payload carried amplitude (depth), else an empty view.
+  pipeline::ImageView<const float> amplitude_view(bool has_amplitude) const;
   pipeline::FrameMeta meta_for(std::uint64_t capture_ns, bool corrupt) const;
 
   std::uint16_t camera_id_;
@@ -218,6 +230,10 @@ class CameraCompleter {
 
   std::vector<std::uint8_t> classes_, empty_classes_, mask_, valid_, bayer_;
   std::vector<float> range_, zero_range_;
+  // Depth: the amplitude image of the payload (levels 0, 1) or rebuilt from the pixels (2, 3),
+  // and the decoded per-pixel amplitudes of a level-2/3 payload.
+  std::vector<float> amplitude_, sample_amplitude_;
+  bool learned_amplitude_ = false;  // the level-0 training frames carry amplitude
   std::vector<wire::ObjectEntry> objects_;
   std::vector<wire::PixelSample> pixels_;
   std::vector<wire::Point3f> points_;

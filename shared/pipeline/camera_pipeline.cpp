@@ -103,6 +103,7 @@ struct CameraPipeline::Impl {
     // Every pixel is in at most one object; a reduced object lists its silhouette corners.
     const std::size_t corners = static_cast<std::size_t>(cap.max_hull_vertices) + 4;
     samples.resize(std::max(pixel_count, max_entries * corners));
+    sample_amplitude.resize(samples.size());
     points.resize(2 * samples.size());
     const std::size_t vcap = cone_vertex_capacity(cap.max_hull_vertices);
     const std::size_t pcap = cone_plane_capacity(cap.max_hull_vertices);
@@ -252,6 +253,7 @@ struct CameraPipeline::Impl {
   std::vector<ObjectRecord> records;
   std::vector<wire::ObjectEntry> entries;
   std::vector<wire::PixelSample> samples;
+  std::vector<float> sample_amplitude;  // levels 2, 3: amplitude of each sample (FrameResult)
   std::vector<wire::Point3f> points;
   std::vector<wire::Point3f> hull_vertices;
   std::vector<geo::Vec3> vertex_store;
@@ -318,6 +320,20 @@ void CameraPipeline::Impl::list_pixels(FrameResult& r, std::size_t n, const Dept
   }
   r.objects = std::span<const wire::ObjectEntry>(entries.data(), n);
   r.pixels = std::span<const wire::PixelSample>(samples.data(), used);
+  // Each listed pixel's amplitude, for the gateway's B.a (unseen regions: nothing measured, 0).
+  if (df != nullptr && df->amplitude.size() == pixel_count) {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool measured = entries[i].kind != wire::ObjectKind::kUnseen;
+      for (std::uint32_t j = 0; j < entries[i].count; ++j, ++k) {
+        const wire::PixelSample& p = samples[k];
+        const float a =
+            measured ? df->amplitude[static_cast<std::size_t>(p.y) * width + p.x] : 0.0f;
+        sample_amplitude[k] = std::isfinite(a) && a >= 0.0f ? a : 0.0f;
+      }
+    }
+    r.amplitude = std::span<const float>(sample_amplitude.data(), used);
+  }
 }
 
 void CameraPipeline::Impl::lift_points(FrameResult& r, std::size_t n, bool& overflow,
@@ -806,10 +822,19 @@ const FrameResult& CameraPipeline::process(const BayerFrame& frame, const FrameM
 const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classes,
                                             ImageView<const float> range, const FrameMeta& meta,
                                             const RobotJoints* robot) {
+  return complete(classes, range, ImageView<const float>{}, meta, robot);
+}
+
+const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classes,
+                                            ImageView<const float> range,
+                                            ImageView<const float> amplitude, const FrameMeta& meta,
+                                            const RobotJoints* robot) {
   Impl& m = *impl_;
-  const bool shape_ok =
-      classes.same_shape(m.width, m.height) &&
-      (m.depth ? range.same_shape(m.width, m.height) : (range.pixels.empty() && range.width == 0));
+  const bool no_amplitude = amplitude.pixels.empty() && amplitude.width == 0;
+  const bool shape_ok = classes.same_shape(m.width, m.height) &&
+                        (m.depth ? range.same_shape(m.width, m.height)
+                                 : (range.pixels.empty() && range.width == 0)) &&
+                        (no_amplitude || (m.depth && amplitude.same_shape(m.width, m.height)));
   if (!shape_ok) {
     FrameResult& r = m.result;
     r = FrameResult{};
@@ -827,7 +852,7 @@ const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classe
     m.classes[i] = (c == kBackground || c == kForeground) ? c : kInvalid;
   }
   if (!m.depth) return m.run(nullptr, nullptr, meta, robot, true, true);
-  const DepthFrame view{m.width, m.height, range.pixels, {}, {}};
+  const DepthFrame view{m.width, m.height, range.pixels, {}, amplitude.pixels};
   return m.run(&view, nullptr, meta, robot, true, true);
 }
 

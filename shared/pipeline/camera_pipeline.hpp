@@ -93,7 +93,11 @@ struct FrameResult {
   // Levels 2..4: the objects (entries: count, kind kDetected / kUnseen, flags kMerged), their
   // elements concatenated in object order, as the wire payloads of PROTOCOL.md 5.3 want them.
   std::span<const wire::ObjectEntry> objects;
-  std::span<const wire::PixelSample> pixels;     // level 2
+  std::span<const wire::PixelSample> pixels;  // level 2
+  // Levels 2, 3, depth frames with an amplitude image: the amplitude of each pixel sample (same
+  // order; unseen-region pixels 0, unusable amplitudes 0: robot_render's "no usable amplitude");
+  // empty otherwise.
+  std::span<const float> amplitude;
   std::span<const wire::Point3f> points;         // level 3 (2 per pixel: near, far)
   std::span<const wire::Point3f> hull_vertices;  // level 4
   std::span<const geo::Polytope* const> hulls;   // levels 4, 5: one per object, same order
@@ -173,10 +177,17 @@ class CameraPipeline {
   //  - From a segmentation image (levels 1..3): classes holds kBackground / kForeground /
   //    kInvalid (any other value is read as kInvalid: unseen, the safe side); depth cameras give
   //    the range of every pixel (what a level-1 payload carries; 0 or non-finite: unknown),
-  //    colour cameras an empty range view. A wrong shape rejects the frame (ok false).
-  //  - From a frame (level 0): A.a with the background learned here first (process() rules).
+  //    colour cameras an empty range view. Depth cameras give the amplitude image the camera's
+  //    payload carried (B.a then uses it exactly as process() does), or an empty view (none:
+  //    B.a's fixed-sigma tolerance, as process() on a frame without amplitude). A wrong shape
+  //    rejects the frame (ok false).
+  //  - From a frame (level 0): A.a with the background learned here first (process() rules; the
+  //    frame's amplitude feeds A.a's amplitude cue and B.a, as at the camera).
   // No heap. Throws std::logic_error for a frame before finish_learning(), std::invalid_argument
   // for a frame of the other camera kind (as process()).
+  const FrameResult& complete(ImageView<const std::uint8_t> classes, ImageView<const float> range,
+                              ImageView<const float> amplitude, const FrameMeta& meta,
+                              const RobotJoints* robot);
   const FrameResult& complete(ImageView<const std::uint8_t> classes, ImageView<const float> range,
                               const FrameMeta& meta, const RobotJoints* robot);
   const FrameResult& complete(const DepthFrame& frame, const FrameMeta& meta,

@@ -29,6 +29,8 @@ std::size_t max_level_payload(cam::SensorType type, int width, int height,
   const auto w = static_cast<std::uint16_t>(width);
   const auto h = static_cast<std::uint16_t>(height);
   const wire::CameraKind kind = kind_of(type);
+  // Depth cameras may send amplitude (the larger size; colour ignores it).
+  const bool amplitude = kind == wire::CameraKind::kDepth;
   const std::size_t pixels = std::size_t{w} * h;
   const std::size_t objects = static_cast<std::size_t>(std::max(0, capacity.max_objects)) +
                               static_cast<std::size_t>(std::max(0, capacity.max_unseen_objects));
@@ -41,13 +43,13 @@ std::size_t max_level_payload(cam::SensorType type, int width, int height,
                objects * (static_cast<std::size_t>(std::max(0, capacity.max_hull_vertices)) + 4));
   switch (level) {
     case 0:
-      return wire::raw_image_size(kind, w, h);
+      return wire::raw_image_size(kind, w, h, amplitude);
     case 1:
-      return wire::segmentation_size(kind, w, h);
+      return wire::segmentation_size(kind, w, h, amplitude);
     case 2:
-      return wire::object_pixels_size(kind, objects, std::min(listed, pixels));
+      return wire::object_pixels_size(kind, objects, std::min(listed, pixels), amplitude);
     case 3:
-      return wire::object_points_size(objects, 2 * std::min(listed, pixels));
+      return wire::object_points_size(objects, 2 * std::min(listed, pixels), amplitude);
     case 4:
       return wire::object_points_size(
           objects,
@@ -78,9 +80,12 @@ LevelEncoder::LevelEncoder(int width, int height) : width_(width), height_(heigh
 }
 
 void LevelEncoder::sanitise(const DepthFrame& frame) {
+  const bool amplitude = !frame.amplitude.empty();
   for (std::size_t i = 0; i < valid_.size(); ++i) {
     const float r = frame.range_m[i];
-    valid_[i] = (frame.valid[i] != 0 && std::isfinite(r) && r > 0.0f) ? 1 : 0;
+    const bool amplitude_ok =
+        !amplitude || (std::isfinite(frame.amplitude[i]) && frame.amplitude[i] >= 0.0f);
+    valid_[i] = (frame.valid[i] != 0 && std::isfinite(r) && r > 0.0f && amplitude_ok) ? 1 : 0;
   }
 }
 
@@ -90,12 +95,13 @@ wire::Result<EncodedPayload> LevelEncoder::encode_objects(const FrameResult& res
   const auto h = static_cast<std::uint16_t>(height_);
   switch (result.level) {
     case 2:
-      return done(
-          PayloadType::kObjectPixels,
-          wire::encode_object_pixels(result.info, w, h, result.objects, result.pixels, out));
+      return done(PayloadType::kObjectPixels,
+                  wire::encode_object_pixels(result.info, w, h, result.objects, result.pixels,
+                                             result.amplitude, out));
     case 3:
       return done(PayloadType::kObjectPoints,
-                  wire::encode_object_points(result.info, result.objects, result.points, out));
+                  wire::encode_object_points(result.info, result.objects, result.points,
+                                             result.amplitude, out));
     case 4:
       return done(
           PayloadType::kHullVertices,
@@ -113,7 +119,8 @@ wire::Result<EncodedPayload> LevelEncoder::encode(const FrameResult& result,
                                                   std::span<std::byte> out) {
   const auto n = valid_.size();
   if (!result.ok || result.info.camera != wire::CameraKind::kDepth || frame.width != width_ ||
-      frame.height != height_ || frame.range_m.size() != n || frame.valid.size() != n) {
+      frame.height != height_ || frame.range_m.size() != n || frame.valid.size() != n ||
+      (!frame.amplitude.empty() && frame.amplitude.size() != n)) {
     return {{}, Error::kBadArgument};
   }
   const auto w = static_cast<std::uint16_t>(width_);
@@ -122,7 +129,7 @@ wire::Result<EncodedPayload> LevelEncoder::encode(const FrameResult& result,
     sanitise(frame);
     return done(PayloadType::kRawImage,
                 wire::encode_raw_depth({result.info, w, h, wire::BayerPattern::kRggb},
-                                       frame.range_m, valid_, out));
+                                       frame.range_m, valid_, frame.amplitude, out));
   }
   if (result.level == 1) {
     if (!result.classes.same_shape(width_, height_)) return {{}, Error::kBadArgument};
@@ -130,7 +137,8 @@ wire::Result<EncodedPayload> LevelEncoder::encode(const FrameResult& result,
     for (std::size_t i = 0; i < n; ++i)
       mask_[i] = result.classes.pixels[i] == kForeground;
     return done(PayloadType::kSegmentationImage,
-                wire::encode_segmentation({result.info, w, h}, mask_, frame.range_m, valid_, out));
+                wire::encode_segmentation({result.info, w, h}, mask_, frame.range_m, valid_,
+                                          frame.amplitude, out));
   }
   return encode_objects(result, out);
 }

@@ -36,8 +36,11 @@ class LevelEncoder {
   LevelEncoder(int width, int height);
 
   // Encodes result.level's payload into out. Depth frames: invalid pixels, and pixels flagged
-  // valid whose range is not finite and positive, go out as invalid (range 0). kBadArgument when
-  // the result is not ok or the frame's shape differs; kNoSpace when out is too small. No heap.
+  // valid whose range is not finite and positive (or, with an amplitude image, whose amplitude is
+  // not finite and >= 0), go out as invalid (range and amplitude 0). A depth frame with an
+  // amplitude image sends it (levels 0, 1: the plane; 2, 3: result.amplitude per pixel), one
+  // without sends none. kBadArgument when the result is not ok or the frame's shape differs;
+  // kNoSpace when out is too small. No heap.
   wire::Result<EncodedPayload> encode(const FrameResult& result, const DepthFrame& frame,
                                       std::span<std::byte> out);
   wire::Result<EncodedPayload> encode(const FrameResult& result, const BayerFrame& frame,

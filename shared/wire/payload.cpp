@@ -6,20 +6,21 @@ Error validate_payload(PayloadType type, std::span<const std::byte> payload, con
   switch (type) {
     case PayloadType::kRawImage: {
       RawImageInfo info;
-      return detail::decode_raw_image(payload, limits, info, {}, {}, {}, false);
+      return detail::decode_raw_image(payload, limits, info, {}, {}, {}, {}, false);
     }
     case PayloadType::kSegmentationImage: {
       SegmentationInfo info;
-      return detail::decode_segmentation(payload, limits, info, {}, {}, {}, false);
+      return detail::decode_segmentation(payload, limits, info, {}, {}, {}, {}, false);
     }
     case PayloadType::kObjectPixels: {
       ObjectPixelsInfo info;
-      return detail::decode_object_pixels(payload, limits, info, {}, {}, false);
+      return detail::decode_object_pixels(payload, limits, info, {}, {}, {}, false);
     }
     case PayloadType::kObjectPoints:
     case PayloadType::kHullVertices: {
       ObjectPointsInfo info;
-      return detail::decode_point_lists(payload, limits, info, {}, {}, false);
+      return detail::decode_point_lists(payload, limits, info, {}, {}, {},
+                                        type == PayloadType::kObjectPoints, false);
     }
     case PayloadType::kMinimumDistance: {
       MinimumDistance d;

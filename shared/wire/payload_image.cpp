@@ -36,11 +36,15 @@ bool valid_range(float r) {
   return std::isfinite(r) && r >= 0.0f;
 }
 
+// Amplitude follows the range's rules (finite, >= 0 where valid; 0 sent where invalid), so the
+// same checks and writers serve both planes.
 bool check_depth_input(std::size_t n, std::span<const float> range,
-                       std::span<const std::uint8_t> valid) {
-  if (range.size() != n || valid.size() != n) return false;
+                       std::span<const std::uint8_t> valid, std::span<const float> amplitude) {
+  if (range.size() != n || valid.size() != n || (!amplitude.empty() && amplitude.size() != n))
+    return false;
   for (std::size_t i = 0; i < n; ++i) {
     if (valid[i] != 0 && !valid_range(range[i])) return false;
+    if (valid[i] != 0 && !amplitude.empty() && !valid_range(amplitude[i])) return false;
   }
   return true;
 }
@@ -52,7 +56,8 @@ void write_ranges(ByteWriter& w, std::span<const float> range,
     store_f32(p + 4 * i, valid[i] != 0 ? range[i] : 0.0f);
   }
 }
-// Valid pixels: finite range >= 0; invalid pixels: exactly +0.0 (one encoding per image).
+// Valid pixels: finite value >= 0; invalid pixels: exactly +0.0 (one encoding per image). Used
+// for the range and the amplitude plane.
 bool ranges_ok(std::span<const std::byte> ranges, std::span<const std::byte> valid_plane,
                std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -99,34 +104,45 @@ Error finish(const ByteReader& r) {
 
 }  // namespace
 
-std::size_t raw_image_size(CameraKind camera, std::uint16_t width, std::uint16_t height) {
+std::size_t raw_image_size(CameraKind camera, std::uint16_t width, std::uint16_t height,
+                           bool amplitude) {
   const std::size_t n = std::size_t{width} * height;
   if (n == 0) return 0;
-  return kImagePrefixSize + (camera == CameraKind::kDepth ? 4 * n + bit_bytes(n) : n);
+  if (camera != CameraKind::kDepth) return kImagePrefixSize + n;
+  return kImagePrefixSize + (amplitude ? 8 : 4) * n + bit_bytes(n);
 }
 
-std::size_t segmentation_size(CameraKind camera, std::uint16_t width, std::uint16_t height) {
+std::size_t segmentation_size(CameraKind camera, std::uint16_t width, std::uint16_t height,
+                              bool amplitude) {
   const std::size_t n = std::size_t{width} * height;
   if (n == 0) return 0;
   return kImagePrefixSize + bit_bytes(n) +
-         (camera == CameraKind::kDepth ? 4 * n + bit_bytes(n) : 0);
+         (camera == CameraKind::kDepth ? (amplitude ? 8 : 4) * n + bit_bytes(n) : 0);
+}
+
+Result<std::size_t> encode_raw_depth(const RawImageInfo& info, std::span<const float> range,
+                                     std::span<const std::uint8_t> valid,
+                                     std::span<const float> amplitude, std::span<std::byte> out) {
+  const std::size_t n = std::size_t{info.width} * info.height;
+  if (n == 0 || info.frame.camera != CameraKind::kDepth || !valid_frame_info(info.frame) ||
+      !check_depth_input(n, range, valid, amplitude)) {
+    return {0, Error::kBadArgument};
+  }
+  const ImageFormat format =
+      amplitude.empty() ? ImageFormat::kDepthRange : ImageFormat::kDepthRangeAmplitude;
+  ByteWriter w(out);
+  write_prefix(w, info.frame, info.width, info.height, static_cast<std::uint8_t>(format), 0);
+  write_ranges(w, range, valid);
+  if (!amplitude.empty()) write_ranges(w, amplitude, valid);
+  write_bits(w, valid);
+  if (!w.ok()) return {0, Error::kNoSpace};
+  return {w.size(), Error::kOk};
 }
 
 Result<std::size_t> encode_raw_depth(const RawImageInfo& info, std::span<const float> range,
                                      std::span<const std::uint8_t> valid,
                                      std::span<std::byte> out) {
-  const std::size_t n = std::size_t{info.width} * info.height;
-  if (n == 0 || info.frame.camera != CameraKind::kDepth || !valid_frame_info(info.frame) ||
-      !check_depth_input(n, range, valid)) {
-    return {0, Error::kBadArgument};
-  }
-  ByteWriter w(out);
-  write_prefix(w, info.frame, info.width, info.height,
-               static_cast<std::uint8_t>(ImageFormat::kDepthRange), 0);
-  write_ranges(w, range, valid);
-  write_bits(w, valid);
-  if (!w.ok()) return {0, Error::kNoSpace};
-  return {w.size(), Error::kOk};
+  return encode_raw_depth(info, range, valid, {}, out);
 }
 
 Result<std::size_t> encode_raw_colour(const RawImageInfo& info, std::span<const std::uint8_t> bayer,
@@ -147,8 +163,8 @@ Result<std::size_t> encode_raw_colour(const RawImageInfo& info, std::span<const 
 
 Error detail::decode_raw_image(std::span<const std::byte> payload, const Limits& limits,
                                RawImageInfo& info, std::span<float> range,
-                               std::span<std::uint8_t> valid, std::span<std::uint8_t> bayer,
-                               bool copy) {
+                               std::span<std::uint8_t> valid, std::span<float> amplitude,
+                               std::span<std::uint8_t> bayer, bool copy) {
   ByteReader r(payload);
   RawImageInfo h;
   std::uint8_t format = 0, pattern = 0;
@@ -158,17 +174,26 @@ Error detail::decode_raw_image(std::span<const std::byte> payload, const Limits&
   }
   const std::size_t n = std::size_t{h.width} * h.height;
   if (h.frame.camera == CameraKind::kDepth) {
-    if (format != static_cast<std::uint8_t>(ImageFormat::kDepthRange)) return Error::kBadValue;
+    if (format != static_cast<std::uint8_t>(ImageFormat::kDepthRange) &&
+        format != static_cast<std::uint8_t>(ImageFormat::kDepthRangeAmplitude)) {
+      return Error::kBadValue;
+    }
     if (pattern != 0) return Error::kReservedNonZero;
+    h.has_amplitude = format == static_cast<std::uint8_t>(ImageFormat::kDepthRangeAmplitude);
     const std::span<const std::byte> ranges = r.bytes(4 * n);
+    const std::span<const std::byte> amplitudes =
+        h.has_amplitude ? r.bytes(4 * n) : ranges.first(0);
     const std::span<const std::byte> plane = r.bytes(bit_bytes(n));
     if (Error e = finish(r); e != Error::kOk) return e;
     if (!padding_clear(plane, n)) return Error::kReservedNonZero;
     if (!ranges_ok(ranges, plane, n)) return Error::kBadValue;
+    if (h.has_amplitude && !ranges_ok(amplitudes, plane, n)) return Error::kBadValue;
     if (copy) {
       if (range.size() < n || valid.size() < n) return Error::kCapacity;
+      if (h.has_amplitude && !amplitude.empty() && amplitude.size() < n) return Error::kCapacity;
       copy_ranges(ranges, range.first(n));
       copy_bits(plane, valid.first(n));
+      if (h.has_amplitude && !amplitude.empty()) copy_ranges(amplitudes, amplitude.first(n));
     }
   } else {
     if (format != static_cast<std::uint8_t>(ImageFormat::kBayer8) || pattern > 3) {
@@ -188,25 +213,35 @@ Error detail::decode_raw_image(std::span<const std::byte> payload, const Limits&
 
 Error decode_raw_image(std::span<const std::byte> payload, const Limits& limits, RawImageInfo& info,
                        std::span<float> range, std::span<std::uint8_t> valid,
+                       std::span<float> amplitude, std::span<std::uint8_t> bayer) {
+  return detail::decode_raw_image(payload, limits, info, range, valid, amplitude, bayer, true);
+}
+
+Error decode_raw_image(std::span<const std::byte> payload, const Limits& limits, RawImageInfo& info,
+                       std::span<float> range, std::span<std::uint8_t> valid,
                        std::span<std::uint8_t> bayer) {
-  return detail::decode_raw_image(payload, limits, info, range, valid, bayer, true);
+  return detail::decode_raw_image(payload, limits, info, range, valid, {}, bayer, true);
 }
 
 Result<std::size_t> encode_segmentation(const SegmentationInfo& info,
                                         std::span<const std::uint8_t> foreground,
                                         std::span<const float> range,
                                         std::span<const std::uint8_t> valid,
+                                        std::span<const float> amplitude,
                                         std::span<std::byte> out) {
   const std::size_t n = std::size_t{info.width} * info.height;
   const bool depth = info.frame.camera == CameraKind::kDepth;
   if (n == 0 || !valid_frame_info(info.frame) || foreground.size() != n ||
-      (depth ? !check_depth_input(n, range, valid) : !range.empty() || !valid.empty())) {
+      (depth ? !check_depth_input(n, range, valid, amplitude)
+             : !range.empty() || !valid.empty() || !amplitude.empty())) {
     return {0, Error::kBadArgument};
   }
   ByteWriter w(out);
-  write_prefix(w, info.frame, info.width, info.height, depth ? 1 : 0, 0);
+  // Has depth: 0 colour, 1 range, 2 range + amplitude.
+  write_prefix(w, info.frame, info.width, info.height, depth ? (amplitude.empty() ? 1 : 2) : 0, 0);
   if (depth) {
     write_ranges(w, range, valid);
+    if (!amplitude.empty()) write_ranges(w, amplitude, valid);
     write_bits(w, valid);
   }
   write_bits(w, foreground);
@@ -214,10 +249,18 @@ Result<std::size_t> encode_segmentation(const SegmentationInfo& info,
   return {w.size(), Error::kOk};
 }
 
+Result<std::size_t> encode_segmentation(const SegmentationInfo& info,
+                                        std::span<const std::uint8_t> foreground,
+                                        std::span<const float> range,
+                                        std::span<const std::uint8_t> valid,
+                                        std::span<std::byte> out) {
+  return encode_segmentation(info, foreground, range, valid, {}, out);
+}
+
 Error detail::decode_segmentation(std::span<const std::byte> payload, const Limits& limits,
                                   SegmentationInfo& info, std::span<std::uint8_t> foreground,
                                   std::span<float> range, std::span<std::uint8_t> valid,
-                                  bool copy) {
+                                  std::span<float> amplitude, bool copy) {
   ByteReader r(payload);
   SegmentationInfo h;
   std::uint8_t has_depth = 0, reserved = 0;
@@ -227,11 +270,13 @@ Error detail::decode_segmentation(std::span<const std::byte> payload, const Limi
   }
   if (reserved != 0) return Error::kReservedNonZero;
   const bool depth = h.frame.camera == CameraKind::kDepth;
-  if (has_depth != (depth ? 1 : 0)) return Error::kBadValue;
+  if (depth ? (has_depth != 1 && has_depth != 2) : has_depth != 0) return Error::kBadValue;
+  h.has_amplitude = has_depth == 2;
   const std::size_t n = std::size_t{h.width} * h.height;
-  std::span<const std::byte> ranges, valid_plane;
+  std::span<const std::byte> ranges, amplitudes, valid_plane;
   if (depth) {
     ranges = r.bytes(4 * n);
+    if (h.has_amplitude) amplitudes = r.bytes(4 * n);
     valid_plane = r.bytes(bit_bytes(n));
   }
   const std::span<const std::byte> fg_plane = r.bytes(bit_bytes(n));
@@ -240,8 +285,11 @@ Error detail::decode_segmentation(std::span<const std::byte> payload, const Limi
     return Error::kReservedNonZero;
   }
   if (depth && !ranges_ok(ranges, valid_plane, n)) return Error::kBadValue;
+  if (h.has_amplitude && !ranges_ok(amplitudes, valid_plane, n)) return Error::kBadValue;
+  const bool want_amplitude = h.has_amplitude && !amplitude.empty();
   if (copy) {
-    if (foreground.size() < n || (depth && (range.size() < n || valid.size() < n))) {
+    if (foreground.size() < n || (depth && (range.size() < n || valid.size() < n)) ||
+        (want_amplitude && amplitude.size() < n)) {
       return Error::kCapacity;
     }
     copy_bits(fg_plane, foreground.first(n));
@@ -249,6 +297,7 @@ Error detail::decode_segmentation(std::span<const std::byte> payload, const Limi
       copy_ranges(ranges, range.first(n));
       copy_bits(valid_plane, valid.first(n));
     }
+    if (want_amplitude) copy_ranges(amplitudes, amplitude.first(n));
   }
   info = h;
   return Error::kOk;
@@ -256,8 +305,16 @@ Error detail::decode_segmentation(std::span<const std::byte> payload, const Limi
 
 Error decode_segmentation(std::span<const std::byte> payload, const Limits& limits,
                           SegmentationInfo& info, std::span<std::uint8_t> foreground,
+                          std::span<float> range, std::span<std::uint8_t> valid,
+                          std::span<float> amplitude) {
+  return detail::decode_segmentation(payload, limits, info, foreground, range, valid, amplitude,
+                                     true);
+}
+
+Error decode_segmentation(std::span<const std::byte> payload, const Limits& limits,
+                          SegmentationInfo& info, std::span<std::uint8_t> foreground,
                           std::span<float> range, std::span<std::uint8_t> valid) {
-  return detail::decode_segmentation(payload, limits, info, foreground, range, valid, true);
+  return detail::decode_segmentation(payload, limits, info, foreground, range, valid, {}, true);
 }
 
 }  // namespace vigil::wire

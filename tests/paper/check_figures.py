@@ -99,6 +99,9 @@ def main():
     f8 = read(d, "fig8")
     check([int(r["level"]) for r in f8] == list(range(6)), "fig8: levels 0..5")
     check(all(int(r["missing"]) == 0 for r in f8), "fig8: every frame arrived and completed")
+    # Relative checks only, no absolute byte counts: PROTOCOL.md revision 2 (depth amplitude)
+    # roughly doubled the PMD images of levels 0 and 1 (and +50 % / +17 % per pixel at 2 / 3),
+    # which only widens the gaps checked here.
     b = [float(r["bytes"]) for r in f8]
     check(b[5] == min(b), "fig8: level 5 sends the fewest bytes")
     check(min(b[0], b[1]) > max(b[4], b[5]), "fig8: images (levels 0, 1) outweigh hulls, distance")

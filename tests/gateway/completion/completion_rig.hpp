@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -47,9 +48,10 @@ inline CompleterCapacity completer_capacity(bool depth) {
 
 struct Rig {
   // camera_pixels_per_object: the camera's list capacity (0: unlimited); a smaller one makes it
-  // send large objects as their silhouette corners (flag kMerged).
-  explicit Rig(std::size_t camera, int level, int camera_pixels_per_object = 0)
-      : world(sim::load_scenario(pipeline::test::demo_scenario())),
+  // send large objects as their silhouette corners (flag kMerged). scenario: default the demo.
+  explicit Rig(std::size_t camera, int level, int camera_pixels_per_object = 0,
+               const std::filesystem::path& scenario = pipeline::test::demo_scenario())
+      : world(sim::load_scenario(scenario)),
         cam(world, camera),
         model(world.cameras()[camera]),
         encoder(cam.width(), cam.height()) {

@@ -8,7 +8,11 @@ command line, each datagram prefixed by its length as u16 little-endian:
           (unseen, merged) (7,7,0.0);
   seq 43: minimum distance 0.875, robot point (1, 2, 3), object point (-1, 0.5, 0.25), flags 1,
           object count 2, frame flags 1 (degraded), robot state sequence 9, closest detected
-          object 1.5 at (0.5, -0.5, 1)."""
+          object 1.5 at (0.5, -0.5, 1);
+  seq 44: raw depth image 8 x 5 with amplitude (revision 2, format 3): as seq 40, amplitude
+          0.125 * (i % 8) where valid (0 where invalid);
+  seq 45: object points with amplitude (revision 2), depth: one detected object, near point
+          (1, 2, 3), far point (2, 4, 6), amplitude 0.75."""
 import os
 import struct
 import sys
@@ -70,9 +74,19 @@ def main(path):
                 struct.pack("<HH", 1, 2) + struct.pack("<f", 1.5) +
                 struct.pack("<fff", 0.5, -0.5, 1))
 
+    amplitude = b"".join(struct.pack("<f", 0.125 * (i % 8) if valid[i] else 0.0) for i in range(n))
+    raw_amp = (frame_info(4) + struct.pack("<HHBBH", 8, 5, 3, 0, 0) + ranges + amplitude +
+               bit_plane(valid))
+
+    points_amp = (frame_info(5) + struct.pack("<HBB", 1, 1, 0) + struct.pack("<IBBH", 2, 0, 0, 0) +
+                  struct.pack("<fff", 1, 2, 3) + struct.pack("<fff", 2, 4, 6) +
+                  struct.pack("<f", 0.75))
+
     stream = list(reversed(datagrams(message(0, 40, 1000, 2000, raw), 100)))
     stream += datagrams(message(2, 41, 3000, 4000, pixels))
     stream += datagrams(message(5, 43, 5000, 6000, distance))
+    stream += datagrams(message(0, 44, 7000, 8000, raw_amp))
+    stream += datagrams(message(3, 45, 9000, 9500, points_amp))
     with open(path, "wb") as f:
         for d in stream:
             f.write(struct.pack("<H", len(d)) + d)

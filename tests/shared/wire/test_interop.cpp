@@ -1,6 +1,7 @@
 // Interoperability with an independent sender written from PROTOCOL.md alone
 // (protocol_reference.py: struct.pack and a textbook CRC, no code shared with shared/wire/):
-// its datagrams must be accepted and decode to the values it states.
+// its datagrams must be accepted and decode to the values it states (also the revision-2 layouts
+// with depth amplitude).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -34,7 +35,8 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
   std::remove(tmpl);
 
   EndpointConfig c = camera_endpoint(5);
-  c.allowed_types |= type_bit(PayloadType::kObjectPixels);
+  c.allowed_types |= type_bit(PayloadType::kObjectPixels) | type_bit(PayloadType::kRawImage) |
+                     type_bit(PayloadType::kObjectPoints);
   auto ep = std::make_unique<FixedEndpoint<4096, 64>>(c);
   std::vector<Reception> got;
   std::vector<Bytes> payloads;
@@ -51,8 +53,8 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
     }
     at += 2 + n;
   }
-  ASSERT_EQ(got.size(), 3u);
-  EXPECT_EQ(ep->stats().fragments_stored, ep->stats().datagrams - 3);
+  ASSERT_EQ(got.size(), 5u);
+  EXPECT_EQ(ep->stats().fragments_stored, ep->stats().datagrams - 5);
   EXPECT_EQ(got[0].header.sequence, 40u);
   EXPECT_EQ(got[0].header.capture_ns, 1000u);
   EXPECT_EQ(got[0].header.send_ns, 2000u);
@@ -94,6 +96,27 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
   EXPECT_EQ(d.detected_point, (Point3f{0.5f, -0.5f, 1}));
   EXPECT_EQ(d.frame.flags, frame_flag::kDegraded);
   EXPECT_EQ(d.frame.robot_state_sequence, 9u);
+
+  // Revision 2: depth amplitude (PROTOCOL.md 5.2, 5.3).
+  std::vector<float> amplitude(40, -1.0f);
+  ASSERT_EQ(decode_raw_image(payloads[3], limits, ri, range, valid, amplitude, {}), Error::kOk);
+  EXPECT_TRUE(ri.has_amplitude);
+  EXPECT_EQ(ri.frame.frame_number, 4u);
+  for (std::size_t i = 0; i < 40; ++i) {
+    EXPECT_EQ(range[i], i % 3 != 0 ? 0.25f * static_cast<float>(i) : 0.0f) << i;
+    EXPECT_EQ(amplitude[i], i % 3 != 0 ? 0.125f * static_cast<float>(i % 8) : 0.0f) << i;
+  }
+  ObjectPointsInfo oi;
+  std::vector<Point3f> points(2);
+  std::vector<float> pair_amplitude(1);
+  ASSERT_EQ(decode_object_points(payloads[4], limits, oi, objects, points, pair_amplitude),
+            Error::kOk);
+  EXPECT_TRUE(oi.has_amplitude);
+  ASSERT_EQ(oi.object_count, 1u);
+  EXPECT_EQ(objects[0], (ObjectEntry{2, ObjectKind::kDetected, 0}));
+  EXPECT_EQ(points[0], (Point3f{1, 2, 3}));
+  EXPECT_EQ(points[1], (Point3f{2, 4, 6}));
+  EXPECT_EQ(pair_amplitude[0], 0.75f);
 }
 
 }  // namespace
