@@ -113,6 +113,13 @@ CameraRuntime::~CameraRuntime() = default;
 
 std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   auto rt = std::make_unique<CameraRuntime>();
+  if (!o.lockstep_file.empty()) {
+    // First: time waits for this camera from here on (learning the background included).
+    std::string error;
+    rt->lockstep = posix::LockstepClock::open(o.lockstep_file, o.lockstep_slot, error);
+    if (!rt->lockstep) throw SetupError("--lockstep " + error);
+    rt->clock = rt->lockstep.get();
+  }
   rt->board = board::load_board(o.board);
   rt->gateway = o.gateway;
   if (const std::string why = board::backend_unavailable_reason(rt->board.backend); !why.empty()) {
@@ -172,7 +179,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
       replay::ReplayOptions ro;
       ro.ring_size = rt->board.ring_buffers;
       ro.pacing = o.pacing;
-      rt->source = std::make_unique<replay::ReplayFrameSource>(cf, rt->clock, ro);
+      rt->source = std::make_unique<replay::ReplayFrameSource>(cf, *rt->clock, ro);
       recorded_background = cf.background_frames;
     } else {
       throw SetupError(rt->board.path + ": backend " +
@@ -198,12 +205,12 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
       sim::SimSourceOptions learning = so;
       learning.pacing = false;
       auto sim_source =
-          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, learning);
+          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, *rt->clock, learning);
       rt->sim = sim_source.get();
       rt->source = std::move(sim_source);
     } else {
       auto sim_source =
-          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, so);
+          std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, *rt->clock, so);
       rt->sim = sim_source.get();
       // Scenario time 0 is the capture time of the first scenario frame (sequence 1).
       rt->fallback = std::make_unique<TrajectoryFallback>(*rt->sim, rt->sim->capture_ns(1));
@@ -233,18 +240,19 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     // HIL: ready; scenario frame 0 (sequence 0: no empty-cell frames, the background is learned)
     // is captured at the run's origin.
     rt->world_bus->mark_ready();
-    const std::uint64_t give_up = rt->clock.now_ns() + 600'000'000'000ull;
+    // On the wall clock: simulated time does not move while this camera waits.
+    const std::uint64_t give_up = rt->monotonic.now_ns() + 600'000'000'000ull;
     const std::uint64_t origin =
-        rt->world_bus->wait_for_origin([&] { return rt->clock.now_ns() < give_up; });
+        rt->world_bus->wait_for_origin([&] { return rt->monotonic.now_ns() < give_up; });
     if (origin == 0) throw SetupError("--world-bus " + o.world_bus + ": no origin within 600 s");
     so.start_ns = origin;
     so.background_frames = 0;
     rt->source.reset();
     auto sim_source =
-        std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, rt->clock, so);
+        std::make_unique<sim::SimFrameSource>(*rt->world, rt->camera_id, *rt->clock, so);
     rt->sim = sim_source.get();
     rt->fallback = std::make_unique<TrajectoryFallback>(*rt->sim, origin);
-    rt->source = std::make_unique<hil::WorldBusSource>(*rt->sim, *rt->world_bus, rt->clock);
+    rt->source = std::make_unique<hil::WorldBusSource>(*rt->sim, *rt->world_bus, *rt->clock);
     rt->sim_inner = std::move(sim_source);
   }
 
@@ -258,7 +266,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   cc.dequeue_timeout_ns = static_cast<std::uint64_t>(std::max(1.0, 10.0 / fps) * 1e9);
   const std::size_t window =
       static_cast<std::size_t>(std::min<std::uint64_t>(o.frames.value_or(100000), 100000));
-  rt->cycle = std::make_unique<CameraCycle>(*rt->source, *rt->link, rt->clock, *rt->pipeline,
+  rt->cycle = std::make_unique<CameraCycle>(*rt->source, *rt->link, *rt->clock, *rt->pipeline,
                                             rt->capacity, cc, rt->fallback.get(), window);
   if (const std::string why = board::apply_cpu_affinity(rt->board); !why.empty()) {
     throw SetupError(why);

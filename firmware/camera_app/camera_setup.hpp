@@ -11,6 +11,7 @@
 #include "hal/api/datagram_link.hpp"
 #include "hal/api/frame_source.hpp"
 #include "hal/board/board_config.hpp"
+#include "hal/posix/lockstep_clock.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "shared/pipeline/camera_pipeline.hpp"
 
@@ -38,11 +39,13 @@ struct CameraRuntime {
   std::string camera_id;
   std::uint16_t node_id = 1;
   pipeline::PipelineCapacity capacity;
-  posix::MonotonicClock clock;
-  std::unique_ptr<sim::World> world;            // --scenario only
-  sim::SimFrameSource* sim = nullptr;           // the source, when it is the simulator
-  std::unique_ptr<hil::WorldBus> world_bus;     // --world-bus only
-  std::unique_ptr<hal::FrameSource> sim_inner;  // --world-bus: the simulator under `source`
+  posix::MonotonicClock monotonic;
+  std::unique_ptr<posix::LockstepClock> lockstep;  // --lockstep only
+  hal::Clock* clock = &monotonic;                  // the one everything runs on
+  std::unique_ptr<sim::World> world;               // --scenario only
+  sim::SimFrameSource* sim = nullptr;              // the source, when it is the simulator
+  std::unique_ptr<hil::WorldBus> world_bus;        // --world-bus only
+  std::unique_ptr<hal::FrameSource> sim_inner;     // --world-bus: the simulator under `source`
   std::unique_ptr<hal::FrameSource> source;
   std::unique_ptr<hal::DatagramLink> link;
   std::unique_ptr<pipeline::CameraPipeline> pipeline;

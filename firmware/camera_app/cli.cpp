@@ -3,6 +3,8 @@
 #include <charconv>
 #include <stdexcept>
 
+#include "hal/posix/lockstep_clock.hpp"
+
 namespace vigil::firmware {
 
 namespace {
@@ -23,7 +25,10 @@ T parse_number(const std::string& option, const std::string& text, T lo, T hi) {
 const char* usage() {
   return "usage: vigil-cam --board FILE (--camera FILE | --scenario FILE --camera-id ID)\n"
          "                 --gateway HOST:PORT [--level L] [--frames N] [--no-pacing]\n"
-         "                 [--node-id N] [--gateway-id N] [--world-bus FILE]\n";
+         "                 [--node-id N] [--gateway-id N] [--world-bus FILE]\n"
+         "                 [--lockstep FILE:SLOT]\n"
+         "  --lockstep FILE:SLOT  simulated time: the lockstep clock of a vigil-hil run (its file\n"
+         "                        and this process's slot) instead of CLOCK_MONOTONIC\n";
 }
 
 CliOptions parse_cli(const std::vector<std::string>& args) {
@@ -56,6 +61,12 @@ CliOptions parse_cli(const std::vector<std::string>& args) {
       o.node_id = parse_number<std::uint16_t>(a, value(), 1, 0xFFFE);
     } else if (a == "--world-bus") {
       o.world_bus = value();
+    } else if (a == "--lockstep") {
+      std::string error;
+      const auto spec = posix::parse_lockstep_spec(value(), error);
+      if (!spec) throw std::invalid_argument("--lockstep " + error);
+      o.lockstep_file = spec->path;
+      o.lockstep_slot = spec->slot;
     } else if (a == "--gateway-id") {
       o.gateway_id = parse_number<std::uint16_t>(a, value(), 0, 0xFFFE);
     } else {

@@ -2,7 +2,7 @@
 // vigil-cam's command line:
 //   vigil-cam --board FILE (--camera FILE | --scenario FILE --camera-id ID) --gateway HOST:PORT
 //             [--level L] [--frames N] [--no-pacing] [--node-id N] [--gateway-id N]
-//             [--world-bus FILE]
+//             [--world-bus FILE] [--lockstep FILE:SLOT]
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -24,6 +24,10 @@ struct CliOptions {
   // --world-bus (with --scenario): a HIL run's world bus (hal/sim/hil/world_bus.hpp); the
   // scenario starts at its origin and the rendered robot is the robot simulator's.
   std::string world_bus;
+  // --lockstep FILE:SLOT: the simulated run's lockstep clock (hal/posix/lockstep_clock.hpp)
+  // instead of CLOCK_MONOTONIC; empty path: the monotonic clock.
+  std::string lockstep_file;
+  int lockstep_slot = 0;
   bool help = false;
 };
 

@@ -6,7 +6,7 @@
 //
 //   vigil-gateway --config FILE [--can-fd N] [--cycles N] [--duration S] [--cycles-jsonl FILE]
 //                 [--time-origin-ns NS] [--snapshots-jsonl FILE] [--snapshot-every N]
-//                 [--web HOST:PORT] [--web-allow-remote]
+//                 [--web HOST:PORT] [--web-allow-remote] [--lockstep FILE:SLOT]
 //
 // --cycles-jsonl writes one JSON object per cycle (cycle_log.hpp) for tools and plots, flushed
 // every cycle so a runner can follow it; --time-origin-ns makes its times seconds since that
@@ -16,6 +16,9 @@
 // (gateway/web/WEB.md) in the loop's idle time, loopback only unless --web-allow-remote.
 // --can-fd adopts an open descriptor as the controller link (an SLCAN pty or a socketpair
 // carrying struct can_frame, per the configured transport): for tests and the HIL runner.
+// --lockstep runs on the simulated time of a vigil-hil run (hal/posix/lockstep_clock.hpp) instead
+// of CLOCK_MONOTONIC; the web view is then served once per cycle without waiting (a wait on the
+// wall clock would hold simulated time).
 #include <signal.h>
 
 #include <spdlog/sinks/stdout_sinks.h>
@@ -42,6 +45,7 @@
 #include "hal/can/candump_log.hpp"
 #include "hal/can/slcan_transport.hpp"
 #include "hal/can/socketcan_transport.hpp"
+#include "hal/posix/lockstep_clock.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "shared/config/error.hpp"
 
@@ -64,7 +68,7 @@ constexpr const char* kUsage =
     "usage: vigil-gateway --config FILE [--can-fd N] [--cycles N] [--duration S]\n"
     "                     [--cycles-jsonl FILE] [--time-origin-ns NS]\n"
     "                     [--snapshots-jsonl FILE] [--snapshot-every N]\n"
-    "                     [--web HOST:PORT] [--web-allow-remote]\n";
+    "                     [--web HOST:PORT] [--web-allow-remote] [--lockstep FILE:SLOT]\n";
 
 struct Args {
   std::string config;
@@ -77,6 +81,7 @@ struct Args {
   long snapshot_every = 100;
   std::string web;
   bool web_allow_remote = false;
+  std::optional<vigil::posix::LockstepSpec> lockstep;
 };
 
 int usage_error(const std::string& what) {
@@ -105,7 +110,7 @@ std::optional<Args> parse_args(int argc, char** argv, int& code) {
     }
     if (k != "--config" && k != "--can-fd" && k != "--cycles" && k != "--duration" &&
         k != "--cycles-jsonl" && k != "--time-origin-ns" && k != "--snapshots-jsonl" &&
-        k != "--snapshot-every" && k != "--web") {
+        k != "--snapshot-every" && k != "--web" && k != "--lockstep") {
       code = usage_error("unknown option " + std::string(k));
       return std::nullopt;
     }
@@ -122,6 +127,13 @@ std::optional<Args> parse_args(int argc, char** argv, int& code) {
       a.snapshots_jsonl = v;
     } else if (k == "--web") {
       a.web = v;
+    } else if (k == "--lockstep") {
+      std::string error;
+      a.lockstep = vigil::posix::parse_lockstep_spec(v, error);
+      if (!a.lockstep) {
+        code = usage_error("--lockstep " + error);
+        return std::nullopt;
+      }
     } else if (k == "--snapshot-every") {
       long n = 0;
       if (!parse_number(v, n) || n <= 0) {
@@ -203,6 +215,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string error;
+  vigil::posix::MonotonicClock monotonic;
+  std::unique_ptr<vigil::posix::LockstepClock> lockstep;
+  if (args->lockstep) {
+    lockstep = vigil::posix::LockstepClock::open(args->lockstep->path, args->lockstep->slot, error);
+    if (!lockstep) {
+      std::fprintf(stderr, "vigil-gateway: --lockstep %s\n", error.c_str());
+      return 2;
+    }
+  }
+  vigil::hal::Clock& clock = lockstep ? static_cast<vigil::hal::Clock&>(*lockstep) : monotonic;
   std::unique_ptr<vigil::gateway::SnapshotLog> snapshots;
   if (!args->snapshots_jsonl.empty()) {
     snapshots = vigil::gateway::SnapshotLog::open(args->snapshots_jsonl, config,
@@ -252,7 +274,6 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  vigil::posix::MonotonicClock clock;
   std::unique_ptr<vigil::gateway::Gateway> gw;
   try {
     // A new session id at every start (PROTOCOL.md 3): non-zero, unpredictable.
@@ -349,7 +370,7 @@ int main(int argc, char** argv) {
         web->poll(clock.now_ns());
       }
       now = clock.now_ns();
-      if (now + 1'000'000 >= next) break;
+      if (lockstep || now + 1'000'000 >= next) break;
       web->wait(next - now - 1'000'000);
       now = clock.now_ns();
     }

@@ -4,12 +4,13 @@
 namespace vigil::sim {
 
 RobotSimLoop::RobotSimLoop(RobotController& controller, hal::CanTransport& link, hal::Clock& clock,
-                           std::uint64_t cycle_ns)
+                           std::uint64_t cycle_ns, bool poll_only)
     : controller_(controller),
       link_(link),
       clock_(clock),
       cycle_ns_(cycle_ns),
-      next_(clock.now_ns() + cycle_ns) {}
+      next_(clock.now_ns() + cycle_ns),
+      poll_only_(poll_only) {}
 
 CycleReport RobotSimLoop::run_cycle() {
   CycleReport report;
@@ -18,7 +19,7 @@ CycleReport RobotSimLoop::run_cycle() {
       clock_.sleep_until(next_);
       break;
     }
-    const int wait_ms = static_cast<int>((next_ - now + 999'999) / 1'000'000);
+    const int wait_ms = poll_only_ ? 0 : static_cast<int>((next_ - now + 999'999) / 1'000'000);
     ctl::CanFrame f;
     const hal::CanStatus s = link_.receive(f, wait_ms);
     if (s == hal::CanStatus::kOk) {

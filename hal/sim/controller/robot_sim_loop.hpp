@@ -2,7 +2,9 @@
 // RobotSimLoop: the real-time cycle of vigil-robot-sim around a RobotController: receive frames
 // until the cycle's deadline (each checked with its arrival time on the clock), step, send.
 // With a MonotonicClock it runs in real time; with a ManualClock (tests) a cycle with nothing
-// to receive jumps the clock to the deadline, so whole runs are deterministic and fast.
+// to receive jumps the clock to the deadline, so whole runs are deterministic and fast. With
+// poll_only (a lockstep clock, hal/posix/lockstep_clock.hpp) the link is never waited on: a
+// wall-clock wait would hold simulated time; what arrived is read at the deadline.
 // No heap per cycle. Not thread-safe.
 #include <cstdint>
 
@@ -24,7 +26,7 @@ class RobotSimLoop {
  public:
   // All must outlive the loop. The first deadline is clock.now_ns() + cycle_ns.
   RobotSimLoop(RobotController& controller, hal::CanTransport& link, hal::Clock& clock,
-               std::uint64_t cycle_ns);
+               std::uint64_t cycle_ns, bool poll_only = false);
 
   // One cycle: receive until the deadline, step at the clock's time, send the step's frames.
   // A deadline already passed (the process was late) is counted as an overrun and the rhythm
@@ -42,6 +44,7 @@ class RobotSimLoop {
   std::uint64_t next_;
   std::uint64_t overruns_ = 0;
   bool closed_ = false;
+  bool poll_only_ = false;
 };
 
 }  // namespace vigil::sim

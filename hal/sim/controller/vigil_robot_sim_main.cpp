@@ -20,6 +20,7 @@
 #include "hal/can/candump_log.hpp"
 #include "hal/can/slcan_transport.hpp"
 #include "hal/can/socketcan_transport.hpp"
+#include "hal/posix/lockstep_clock.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/sim/controller/robot_controller.hpp"
 #include "hal/sim/controller/robot_sim_loop.hpp"
@@ -39,7 +40,7 @@ constexpr const char* kUsage =
     "usage: vigil-robot-sim --scenario FILE (--slcan TTY | --socketcan IFACE | --can-fd N)\n"
     "                       [--candump FILE] [--duration S] [--cycle-ms MS] [--link-id N]\n"
     "                       [--bitrate BPS] [--tty-baud BAUD] [--log-every S]\n"
-    "                       [--world-bus FILE]\n"
+    "                       [--world-bus FILE] [--lockstep FILE:SLOT]\n"
     "\n"
     "Simulated 6-axis robot controller on the Vigil controller link (CAN message set\n"
     "shared/controller/vigil.dbc). Follows the scenario's robot trajectory, sends JointStateA/B\n"
@@ -60,6 +61,9 @@ constexpr const char* kUsage =
     "  --log-every S     periodic log line every S seconds (default 1; 0: none)\n"
     "  --world-bus FILE  HIL: write the true joint state every cycle to this world bus\n"
     "                    (hal/sim/hil/world_bus.hpp), so the simulated cameras see this robot\n"
+    "  --lockstep FILE:SLOT  HIL: run on the lockstep clock of a vigil-hil run (simulated time,\n"
+    "                    hal/posix/lockstep_clock.hpp) instead of CLOCK_MONOTONIC; the link is\n"
+    "                    then read once per cycle, without waiting\n"
     "  --help            show this help\n"
     "\n"
     "Exit status: 0 success, 2 bad arguments or scenario, 1 runtime failure.\n";
@@ -67,6 +71,7 @@ constexpr const char* kUsage =
 struct Options {
   std::string scenario;
   std::optional<std::string> slcan, socketcan, candump, world_bus;
+  std::optional<posix::LockstepSpec> lockstep;
   std::optional<int> can_fd;
   std::optional<double> duration_s;
   int cycle_ms = 10;
@@ -121,6 +126,10 @@ Options parse_args(int argc, char** argv) {
       o.candump = value();
     } else if (arg == "--world-bus") {
       o.world_bus = value();
+    } else if (arg == "--lockstep") {
+      std::string error;
+      o.lockstep = posix::parse_lockstep_spec(value(), error);
+      if (!o.lockstep) throw UsageError{"--lockstep " + error};
     } else if (arg == "--duration") {
       o.duration_s = number<double>(arg, value(), 1e-3, 1e7, "a positive number of seconds");
     } else if (arg == "--cycle-ms") {
@@ -245,7 +254,16 @@ int run(const Options& o) {
   sim::RobotSimConfig cfg;
   cfg.cycle_ns = static_cast<std::uint64_t>(o.cycle_ms) * 1'000'000u;
   cfg.link_id = static_cast<std::uint8_t>(o.link_id);
-  posix::MonotonicClock clock;
+  posix::MonotonicClock monotonic;
+  std::unique_ptr<posix::LockstepClock> lockstep;
+  if (o.lockstep) {
+    lockstep = posix::LockstepClock::open(o.lockstep->path, o.lockstep->slot, error);
+    if (!lockstep) {
+      std::fprintf(stderr, "vigil-robot-sim: --lockstep %s\n", error.c_str());
+      return kExitBadInput;
+    }
+  }
+  hal::Clock& clock = lockstep ? static_cast<hal::Clock&>(*lockstep) : monotonic;
   const std::uint64_t start = clock.now_ns();
   sim::RobotController controller(cfg, program, start);
   if (bus) bus->write_robot(start, controller.joints());
@@ -267,7 +285,7 @@ int run(const Options& o) {
       o.duration_s ? start + static_cast<std::uint64_t>(std::llround(*o.duration_s * 1e9)) : 0;
   const std::uint64_t log_every = static_cast<std::uint64_t>(std::llround(o.log_every_s * 1e9));
   std::uint64_t next_log = start + log_every;
-  sim::RobotSimLoop loop(controller, link, clock, cfg.cycle_ns);
+  sim::RobotSimLoop loop(controller, link, clock, cfg.cycle_ns, lockstep != nullptr);
   int status = kExitOk;
   while (!g_stop && (end == 0 || clock.now_ns() < end)) {
     const sim::CycleReport r = loop.run_cycle();

@@ -6,9 +6,12 @@
 // and prints a summary. Exit status: 0 run complete, 1 a process failed or the run could not
 // start, 2 bad command line, scenario or fault file, 130 interrupted.
 //
-// Time: every process takes its time from CLOCK_MONOTONIC (--realtime); scenario time 0 is the
-// origin the runner puts in the world bus, a start-up margin ahead. The deterministic lockstep
-// clock is not implemented yet: without --realtime the runner says so and runs on the wall clock.
+// Time: by default every process runs on the run's lockstep clock (hal/posix/lockstep_clock.hpp,
+// the file DIR/lockstep.clock, one slot per process): the runner is its master and moves
+// simulated time to the next wake-up only when every process sleeps and the runner has relayed
+// what they sent, so a run is deterministic and as fast as the machine allows. --realtime: every
+// process takes its time from CLOCK_MONOTONIC. Scenario time 0 is the origin the runner puts in
+// the world bus, a start-up margin ahead.
 #include <poll.h>
 #include <signal.h>
 #include <time.h>
@@ -29,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/posix/lockstep_clock.hpp"
 #include "hal/sim/hil/runner/child_process.hpp"
 #include "hal/sim/hil/runner/faults.hpp"
 #include "hal/sim/hil/runner/run_files.hpp"
@@ -58,14 +62,17 @@ constexpr const char* kUsage =
     "  --out DIR        output folder: cycles.jsonl, truth.jsonl, snapshots.jsonl (3D scenes),\n"
     "                   can.log, summary.json, the generated gateway.yaml and cameras/, one\n"
     "                   log per process\n"
-    "  --realtime       wall clock (the only mode so far; lockstep is not implemented)\n"
+    "  --realtime       every process on the wall clock (CLOCK_MONOTONIC); default: the\n"
+    "                   deterministic lockstep clock (simulated time moves when every process\n"
+    "                   has finished the current instant; README \"Time\")\n"
     "  --duration S     scenario seconds to run (default: the scenario's duration_s)\n"
     "  --faults FILE    fault injection (hal/sim/hil/README.md)\n"
     "  --build-dir DIR  where vigil-cam, vigil-gateway, vigil-robot-sim are built (default: the\n"
     "                   build tree this vigil-hil is in)\n"
     "  --board FILE     the cameras' board (default: boards/sim-host/board.yaml of the source)\n"
-    "  --startup S      start-up margin before scenario time 0, 1..600 s (default 10): the\n"
-    "                   processes load and the cameras learn their background meanwhile\n"
+    "  --startup S      start-up margin before scenario time 0, 1..600 s (default: 10 with\n"
+    "                   --realtime, the processes load and the cameras learn their background\n"
+    "                   meanwhile; 1 s of simulated time in lockstep, where time waits for them)\n"
     "  --web HOST:PORT  the gateway serves its live web view there (loopback; gateway/web)\n"
     "\n"
     "Exit status: 0 run complete, 1 a process failed, 2 bad arguments, scenario or fault file,\n"
@@ -75,7 +82,7 @@ struct Options {
   std::string scenario, out, faults, build_dir, board, web;
   bool realtime = false;
   std::optional<double> duration_s;
-  double startup_s = 10.0;
+  std::optional<double> startup_s;
   bool help = false;
 };
 
@@ -206,7 +213,27 @@ struct CameraRun {
   std::unique_ptr<hil::ChildProcess> process;
   hil::CameraFault fault;
   bool killed = false, paused = false, resumed = false;
+  int slot = -1;  // lockstep slot
 };
+
+// Lockstep: relays everything the processes sent until nothing moves (each proxy and the SLCAN
+// relay), so a process waking at a later instant sees it.
+void drain(hil::SlcanRelay& relay, std::vector<CameraRun>& cams, std::uint64_t now) {
+  for (int pass = 0; pass < 100; ++pass) {
+    std::uint64_t moved =
+        relay.stats().to_robot + relay.stats().to_gateway + relay.stats().discarded;
+    for (const auto& c : cams)
+      moved += c.proxy->stats().from_camera + c.proxy->stats().to_camera;
+    relay.pump();
+    for (auto& c : cams)
+      c.proxy->pump(now);
+    std::uint64_t after =
+        relay.stats().to_robot + relay.stats().to_gateway + relay.stats().discarded;
+    for (const auto& c : cams)
+      after += c.proxy->stats().from_camera + c.proxy->stats().to_camera;
+    if (after == moved) return;
+  }
+}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -215,10 +242,13 @@ std::string fmt(const char* f, double v) {
 }
 
 // The status line: sim time / progress, distance, speed limit, state, each camera's state.
+// In lockstep also the speed-up: simulated seconds per wall-clock second.
 std::string status_text(double t, double duration, const std::string& cycle,
-                        const std::vector<CameraRun>& cams, bool link_cut) {
+                        const std::vector<CameraRun>& cams, bool link_cut,
+                        std::optional<double> speedup) {
   std::string s = fmt("t=%6.2f", t) + fmt("/%.1f s", duration) +
                   fmt(" (%3.0f%%)", 100.0 * std::clamp(t / duration, 0.0, 1.0));
+  if (speedup) s += fmt(" x%.2f", *speedup);
   if (cycle.empty()) return s + "  gateway: no cycle yet";
   const auto d = hil::json_number(cycle, "distance_m");
   s += d ? fmt("  d=%5.2f m", *d) : std::string("  d=  -   ");
@@ -291,11 +321,8 @@ int run(const Options& o) {
   }
   const fs::path board = o.board.empty() ? fs::path(VIGIL_SOURCE_DIR) / "boards/sim-host/board.yaml"
                                          : fs::path(o.board);
-  if (!o.realtime) {
-    std::printf(
-        "vigil-hil: the deterministic lockstep clock is not implemented yet; running on the "
-        "wall clock (as --realtime)\n");
-  }
+  const bool lockstep = !o.realtime;
+  const double startup_s = o.startup_s.value_or(lockstep ? 1.0 : 10.0);
   const double duration = o.duration_s.value_or(sc.duration_s);
   const fs::path dir = fs::absolute(o.out);
   std::error_code ec;
@@ -304,8 +331,8 @@ int run(const Options& o) {
     std::fprintf(stderr, "vigil-hil: --out %s: %s\n", dir.c_str(), ec.message().c_str());
     return 2;
   }
-  for (const char* f :
-       {"cycles.jsonl", "truth.jsonl", "can.log", "summary.json", "gateway.log", "robot-sim.log"}) {
+  for (const char* f : {"cycles.jsonl", "truth.jsonl", "can.log", "summary.json", "gateway.log",
+                        "robot-sim.log", "lockstep.clock"}) {
     fs::remove(dir / f, ec);
   }
 
@@ -321,9 +348,30 @@ int run(const Options& o) {
                                                     faults.seed * 1000 + i);
   }
   hil::SlcanRelay relay;
-  const std::uint64_t origin =
-      now_ns() + static_cast<std::uint64_t>(std::llround(o.startup_s * 1e9));
   std::string error;
+  // Lockstep: slots 0..n-1 the cameras, n the robot simulator, n+1 the gateway; simulated time
+  // starts at a fixed instant (1000 s), so every run of a scenario has the same timestamps.
+  const std::string clock_path = (dir / "lockstep.clock").string();
+  std::unique_ptr<posix::LockstepMaster> master;
+  constexpr std::uint64_t kLockstepStart = 1000'000'000'000ull;
+  const int robot_slot = static_cast<int>(cams.size());
+  const int gateway_slot = robot_slot + 1;
+  if (lockstep) {
+    master = posix::LockstepMaster::create(clock_path, gateway_slot + 1, kLockstepStart, error);
+    if (!master) {
+      std::fprintf(stderr, "vigil-hil: %s\n", error.c_str());
+      return 1;
+    }
+    for (int i = 0; i <= gateway_slot; ++i)
+      master->expect(i);  // time waits for every process to start
+  }
+  auto lockstep_args = [&](int slot) {
+    return lockstep
+               ? std::vector<std::string>{"--lockstep", clock_path + ":" + std::to_string(slot)}
+               : std::vector<std::string>{};
+  };
+  const std::uint64_t origin = (lockstep ? kLockstepStart : now_ns()) +
+                               static_cast<std::uint64_t>(std::llround(startup_s * 1e9));
   const std::string bus_path = (dir / "world.bus").string();
   auto bus = hil::WorldBus::create(bus_path, sc.robot.model.dof, origin, error);
   if (!bus) {
@@ -342,18 +390,31 @@ int run(const Options& o) {
   for (std::size_t i = 0; i < cams.size(); ++i) {
     const double fps = sc.cameras[i].fps;
     const auto frames = static_cast<std::uint64_t>(std::ceil((duration + 5.0) * fps)) + 1;
+    std::vector<std::string> args{cam_exe.string(),
+                                  "--board",
+                                  board.string(),
+                                  "--scenario",
+                                  scenario_path.string(),
+                                  "--camera-id",
+                                  cams[i].id,
+                                  "--gateway",
+                                  "127.0.0.1:" + std::to_string(cams[i].proxy->camera_port()),
+                                  "--world-bus",
+                                  bus_path,
+                                  "--frames",
+                                  std::to_string(frames)};
+    cams[i].slot = static_cast<int>(i);
+    const auto ls = lockstep_args(cams[i].slot);
+    args.insert(args.end(), ls.begin(), ls.end());
     cams[i].process = std::make_unique<hil::ChildProcess>(
-        "vigil-cam " + cams[i].id,
-        std::vector<std::string>{cam_exe.string(), "--board", board.string(), "--scenario",
-                                 scenario_path.string(), "--camera-id", cams[i].id, "--gateway",
-                                 "127.0.0.1:" + std::to_string(cams[i].proxy->camera_port()),
-                                 "--world-bus", bus_path, "--frames", std::to_string(frames)},
-        (dir / ("cam-" + cams[i].id + ".log")).string());
+        "vigil-cam " + cams[i].id, args, (dir / ("cam-" + cams[i].id + ".log")).string());
   }
-  hil::ChildProcess robot("vigil-robot-sim",
-                          {robot_exe.string(), "--scenario", scenario_path.string(), "--slcan",
-                           relay.robot_tty(), "--world-bus", bus_path, "--log-every", "1"},
-                          (dir / "robot-sim.log").string());
+  std::vector<std::string> robot_args = {
+      robot_exe.string(), "--scenario", scenario_path.string(), "--slcan", relay.robot_tty(),
+      "--world-bus",      bus_path,     "--log-every",          "1"};
+  const auto robot_ls = lockstep_args(robot_slot);
+  robot_args.insert(robot_args.end(), robot_ls.begin(), robot_ls.end());
+  hil::ChildProcess robot("vigil-robot-sim", robot_args, (dir / "robot-sim.log").string());
   std::vector<std::string> gw_args = {gw_exe.string(),
                                       "--config",
                                       files.gateway_config.string(),
@@ -366,11 +427,15 @@ int run(const Options& o) {
                                       "--time-origin-ns",
                                       std::to_string(origin)};
   if (!o.web.empty()) gw_args.insert(gw_args.end(), {"--web", o.web});
+  const auto gw_ls = lockstep_args(gateway_slot);
+  gw_args.insert(gw_args.end(), gw_ls.begin(), gw_ls.end());
   hil::ChildProcess gateway("vigil-gateway", gw_args, (dir / "gateway.log").string(),
                             relay.gateway_fd());
 
-  std::printf("vigil-hil: %s, %zu cameras, %.1f s (scenario time 0 in %.1f s); outputs in %s\n",
-              o.scenario.c_str(), cams.size(), duration, o.startup_s, dir.c_str());
+  std::printf("vigil-hil: %s, %zu cameras, %.1f s (scenario time 0 in %.1f s), %s; outputs in %s\n",
+              o.scenario.c_str(), cams.size(), duration, startup_s,
+              lockstep ? "lockstep clock (simulated time)" : "realtime (CLOCK_MONOTONIC)",
+              dir.c_str());
   std::fflush(stdout);
 
   // Ground truth at the robot's actual configuration, one line per robot-simulator cycle.
@@ -400,13 +465,30 @@ int run(const Options& o) {
     fds.push_back({c.proxy->camera_fd(), POLLIN, 0});
     fds.push_back({c.proxy->gateway_fd(), POLLIN, 0});
   }
+  const std::uint64_t wall_start = now_ns();
+  auto speedup = [&]() -> std::optional<double> {
+    if (!master) return std::nullopt;
+    const double wall = static_cast<double>(now_ns() - wall_start) * 1e-9;
+    const double sim = static_cast<double>(master->now_ns() - kLockstepStart) * 1e-9;
+    return wall > 0 ? std::optional<double>(sim / wall) : std::nullopt;
+  };
   for (;;) {
-    ::poll(fds.data(), fds.size(), 2);
-    const std::uint64_t now = now_ns();
+    // Lockstep: act only at a step point (every process asleep, what they sent relayed); the
+    // wait is bounded so that dead processes and signals are still noticed.
+    bool step = true;
+    std::uint64_t now = 0;
+    if (master) {
+      step = master->wait_all_asleep(20'000'000);
+      now = master->now_ns();
+      if (step) drain(relay, cams, now);
+    } else {
+      ::poll(fds.data(), fds.size(), 2);
+      now = now_ns();
+      relay.pump();
+      for (auto& c : cams)
+        c.proxy->pump(now);
+    }
     const double t = (static_cast<double>(now) - static_cast<double>(origin)) * 1e-9;
-    relay.pump();
-    for (auto& c : cams)
-      c.proxy->pump(now);
 
     hil::RobotSample rs;
     if (bus->read_robot(rs) && rs.cycles != last_robot_cycles) {
@@ -444,26 +526,30 @@ int run(const Options& o) {
       }
     }
 
-    // Faults.
+    // Faults (lockstep: at a step point, so a process is stopped or killed while it sleeps).
     for (auto& c : cams) {
+      if (!step) break;
       if (c.fault.kill_at_s && !c.killed && t >= *c.fault.kill_at_s) {
         c.process->signal(SIGKILL);
         c.killed = true;
+        if (master) master->free_slot(c.slot);
         std::printf("%st=%.3f fault: killed %s\n", tty ? "\r\033[K" : "", t, c.id.c_str());
       }
       if (c.fault.pause_at_s && !c.paused && t >= *c.fault.pause_at_s) {
         c.process->signal(SIGSTOP);
         c.paused = true;
+        if (master) master->set_paused(c.slot, true);  // asleep forever: time goes on
         std::printf("%st=%.3f fault: paused %s\n", tty ? "\r\033[K" : "", t, c.id.c_str());
       }
       if (c.paused && !c.resumed && c.fault.pause_s > 0 &&
           t >= *c.fault.pause_at_s + c.fault.pause_s) {
         c.process->signal(SIGCONT);
         c.resumed = true;
+        if (master) master->set_paused(c.slot, false);  // counted again from now
         std::printf("%st=%.3f fault: resumed %s\n", tty ? "\r\033[K" : "", t, c.id.c_str());
       }
     }
-    while (next_level < faults.levels.size() && t >= faults.levels[next_level].at_s) {
+    while (step && next_level < faults.levels.size() && t >= faults.levels[next_level].at_s) {
       const hil::LevelChange& lc = faults.levels[next_level++];
       for (std::size_t i = 0; i < cams.size(); ++i) {
         if (cams[i].id == lc.camera) levels[i] = lc.level;
@@ -473,7 +559,7 @@ int run(const Options& o) {
       std::printf("%st=%.3f fault: %s to level %d (gateway.yaml rewritten, SIGHUP)\n",
                   tty ? "\r\033[K" : "", t, lc.camera.c_str(), lc.level);
     }
-    if (faults.link_cut_at_s && !relay.is_cut() && t >= *faults.link_cut_at_s) {
+    if (step && faults.link_cut_at_s && !relay.is_cut() && t >= *faults.link_cut_at_s) {
       relay.cut();
       std::printf("%st=%.3f fault: controller link cut\n", tty ? "\r\033[K" : "", t);
     }
@@ -497,25 +583,71 @@ int run(const Options& o) {
       break;
     }
 
-    if (now >= next_view) {
-      const std::string line = status_text(t, duration, tail.newest(), cams, relay.is_cut());
+    const std::uint64_t wall = now_ns();
+    if (wall >= next_view) {
+      const std::string line =
+          status_text(t, duration, tail.newest(), cams, relay.is_cut(), speedup());
       if (tty) {
         std::printf("\r\033[K%s", line.c_str());
       } else {
         std::printf("%s\n", line.c_str());
       }
       std::fflush(stdout);
-      next_view = now + (tty ? 100'000'000u : 1'000'000'000u);
+      next_view = wall + (tty ? 100'000'000u : 1'000'000'000u);
     }
     if (g_stop != 0) {
       std::printf("%svigil-hil: interrupted at t=%.2f s; stopping\n", tty ? "\n" : "", t);
       status = 130;
       break;
     }
-    if (t >= duration) break;
+    if (step && t >= duration) break;
+    if (master && step && master->all_asleep()) {
+      // The next instant: the earliest wake-up, or a delayed datagram's due time.
+      std::uint64_t next = master->next_wake().value_or(now + 10'000'000);
+      for (const auto& c : cams)
+        next = std::min(next, c.proxy->next_due_ns());
+      master->advance_to(next);
+    }
   }
   if (tty) std::printf("\n");
   std::fclose(truth);
+  if (master) {
+    const double wall = static_cast<double>(now_ns() - wall_start) * 1e-9;
+    const double sim = static_cast<double>(master->now_ns() - kLockstepStart) * 1e-9;
+    std::printf("lockstep: %.2f s of simulated time in %.2f s of wall-clock time (x%.2f)\n", sim,
+                wall, wall > 0 ? sim / wall : 0.0);
+    // Lockstep shutdown: SIGTERM, then keep time going so every process wakes, sees it and
+    // exits (deterministically: at its next instant, as in realtime at its next loop); after
+    // 5 s of wall-clock time time is released to the wall clock and stop_all() takes over.
+    for (auto& c : cams) {
+      if (c.paused) master->set_paused(c.slot, false);
+    }
+    std::vector<std::pair<hil::ChildProcess*, int>> procs;
+    for (auto& c : cams)
+      procs.emplace_back(c.process.get(), c.slot);
+    procs.emplace_back(&robot, robot_slot);
+    procs.emplace_back(&gateway, gateway_slot);
+    for (auto& [p, slot] : procs) {
+      if (p->signal(SIGTERM)) p->signal(SIGCONT);
+    }
+    const std::uint64_t give_up = now_ns() + 5'000'000'000ull;
+    while (now_ns() < give_up) {
+      bool all_gone = true;
+      for (auto& [p, slot] : procs) {
+        if (p->poll()) {
+          master->free_slot(slot);
+        } else {
+          all_gone = false;
+        }
+      }
+      if (all_gone) break;
+      if (master->wait_all_asleep(10'000'000)) {
+        drain(relay, cams, master->now_ns());
+        if (const auto next = master->next_wake()) master->advance_to(*next);
+      }
+    }
+    master->release();
+  }
 
   std::vector<hil::ChildProcess*> all;
   for (auto& c : cams)

@@ -94,6 +94,14 @@ bool WorldBus::write_robot(std::uint64_t t_ns, std::span<const double> q) {
   const std::uint32_t s = bus_->robot_seq.load(std::memory_order_relaxed);
   bus_->robot_seq.store(s + 1, std::memory_order_relaxed);  // odd: writing
   std::atomic_thread_fence(std::memory_order_release);
+  if (bus_->robot_valid.load(std::memory_order_relaxed) != 0) {
+    bus_->prev_t_ns.store(bus_->robot_t_ns.load(std::memory_order_relaxed),
+                          std::memory_order_relaxed);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      bus_->prev_q_bits[i].store(bus_->q_bits[i].load(std::memory_order_relaxed),
+                                 std::memory_order_relaxed);
+    }
+  }
   bus_->robot_t_ns.store(t_ns, std::memory_order_relaxed);
   bus_->robot_cycles.store(bus_->robot_cycles.load(std::memory_order_relaxed) + 1,
                            std::memory_order_relaxed);
@@ -106,6 +114,14 @@ bool WorldBus::write_robot(std::uint64_t t_ns, std::span<const double> q) {
 }
 
 bool WorldBus::read_robot(RobotSample& out) const {
+  return read(~std::uint64_t{0}, out);
+}
+
+bool WorldBus::read_robot_before(std::uint64_t t_ns, RobotSample& out) const {
+  return read(t_ns, out);
+}
+
+bool WorldBus::read(std::uint64_t before_ns, RobotSample& out) const {
   for (int attempt = 0; attempt < 10000; ++attempt) {
     const std::uint32_t s1 = bus_->robot_seq.load(std::memory_order_acquire);
     if ((s1 & 1u) != 0) continue;
@@ -114,11 +130,20 @@ bool WorldBus::read_robot(RobotSample& out) const {
     r.dof = dof();
     r.t_ns = bus_->robot_t_ns.load(std::memory_order_relaxed);
     r.cycles = bus_->robot_cycles.load(std::memory_order_relaxed);
+    // Newest, or (when it is not before before_ns) the one before it; cycles counts written
+    // states, so the previous one is cycles - 1 and exists from cycles == 2 on.
+    const bool prev = before_ns != ~std::uint64_t{0} && !(r.t_ns < before_ns);
+    if (prev) {
+      r.t_ns = bus_->prev_t_ns.load(std::memory_order_relaxed);
+      r.cycles -= 1;
+    }
+    const auto& q = prev ? bus_->prev_q_bits : bus_->q_bits;
     for (std::size_t i = 0; i < static_cast<std::size_t>(r.dof); ++i) {
-      r.q[i] = std::bit_cast<double>(bus_->q_bits[i].load(std::memory_order_relaxed));
+      r.q[i] = std::bit_cast<double>(q[i].load(std::memory_order_relaxed));
     }
     std::atomic_thread_fence(std::memory_order_acquire);
     if (bus_->robot_seq.load(std::memory_order_relaxed) == s1) {
+      if (prev && (r.cycles == 0 || !(r.t_ns < before_ns))) return false;
       out = r;
       return true;
     }

@@ -11,6 +11,11 @@
 // moment ahead once all are ready, so scenario time 0 finds every process running however slow
 // the machine (or the build) is.
 //
+// The bus keeps the newest robot state and the one before it, so a reader can take the newest
+// state measured strictly before a time (read_robot_before): in a lockstep run a camera that
+// captures at the instant the robot simulator steps must not depend on which of the two ran
+// first (hal/posix/lockstep_clock.hpp).
+//
 // Concurrency: one writer of the robot state (a seqlock: readers retry while a write is in
 // progress, they never block the writer); the origin is written once, by the runner.
 // Every field is a lock-free std::atomic, so readers and writers in different processes are
@@ -25,7 +30,7 @@
 namespace vigil::hil {
 
 inline constexpr std::uint64_t kWorldBusMagic = 0x5355424c44525756ull;  // "VWRLDBUS"
-inline constexpr std::uint32_t kWorldBusVersion = 1;
+inline constexpr std::uint32_t kWorldBusVersion = 2;
 inline constexpr std::size_t kWorldBusJoints = 8;
 
 // The file's layout (shared between processes of one build; the magic and version guard it).
@@ -44,6 +49,9 @@ struct WorldBusLayout {
   std::atomic<std::uint64_t> robot_t_ns;    // CLOCK_MONOTONIC of the state
   std::atomic<std::uint64_t> robot_cycles;  // written states so far
   std::array<std::atomic<std::uint64_t>, kWorldBusJoints> q_bits;  // doubles, bit-cast
+  // The state before (valid once two states were written).
+  std::atomic<std::uint64_t> prev_t_ns;
+  std::array<std::atomic<std::uint64_t>, kWorldBusJoints> prev_q_bits;
 };
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
 static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
@@ -86,10 +94,15 @@ class WorldBus {
   // write is in progress (bounded: a writer killed mid-write leaves the last good state
   // unreadable, then false). O(dof), no heap.
   bool read_robot(RobotSample& out) const;
+  // The newest consistent robot state measured strictly before t_ns (the newest or the one
+  // before it); false when neither is (or before the first write). Retries as read_robot.
+  // O(dof), no heap.
+  bool read_robot_before(std::uint64_t t_ns, RobotSample& out) const;
 
  private:
   WorldBus(int fd, WorldBusLayout* bus) : fd_(fd), bus_(bus) {}
   static void sleep_ms(int ms);
+  bool read(std::uint64_t before_ns, RobotSample& out) const;
   int fd_;
   WorldBusLayout* bus_;
 };

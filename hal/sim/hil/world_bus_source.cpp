@@ -16,8 +16,10 @@ hal::CaptureResult WorldBusSource::dequeue(std::uint64_t timeout_ns) {
       clock_.sleep_until(due);
     }
   }
+  // The robot as it was before this instant: deterministic in lockstep whether or not the robot
+  // simulator has already stepped at the same simulated time (world_bus.hpp).
   RobotSample s;
-  if (bus_.read_robot(s)) {
+  if (bus_.read_robot_before(clock_.now_ns(), s)) {
     if (inner_.set_robot_joints(
             std::span<const double>(s.q.data(), static_cast<std::size_t>(s.dof)))) {
       ++stats_.robot_states;

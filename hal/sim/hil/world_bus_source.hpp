@@ -1,8 +1,10 @@
 #pragma once
 // The sim frame source of a HIL run: a SimFrameSource whose robot is where vigil-robot-sim says
 // it is. Before each capture it waits (on the clock) for the frame's capture time, reads the
-// robot's true joint state from the world bus and hands it to the simulator, so the rendered
-// robot is the one the controller moved at that moment, not the scenario's trajectory. Until
+// robot's true joint state from the world bus (the newest measured before that instant, so a
+// lockstep run does not depend on whether the robot simulator stepped first: world_bus.hpp) and
+// hands it to the simulator, so the rendered robot is the one the controller moved at that
+// moment, not the scenario's trajectory. Until
 // the robot simulator has written a state the scenario's trajectory is shown.
 //
 // The background frame (sequence 0) is waited for without the caller's timeout: start-up waits

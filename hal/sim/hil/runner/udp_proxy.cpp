@@ -66,6 +66,14 @@ void UdpProxy::forward(const char* data, std::size_t n) {
   (void)::send(gateway_fd_, data, n, 0);
 }
 
+std::uint64_t UdpProxy::next_due_ns() const {
+  std::uint64_t due = ~std::uint64_t{0};
+  for (const Held& h : held_) {
+    if (h.used && h.due_ns < due) due = h.due_ns;
+  }
+  return due;
+}
+
 void UdpProxy::pump(std::uint64_t now_ns) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (;;) {

@@ -43,6 +43,9 @@ class UdpProxy {
   // (CLOCK_MONOTONIC). Non-blocking, O(datagrams).
   void pump(std::uint64_t now_ns);
   const ProxyStats& stats() const { return stats_; }
+  // The due time of the earliest held (delayed) datagram, ~0 when none is held: a lockstep
+  // runner steps time there too. O(queue).
+  std::uint64_t next_due_ns() const;
 
  private:
   static constexpr std::size_t kMaxDatagram = 65536;

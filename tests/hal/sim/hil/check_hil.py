@@ -16,7 +16,8 @@ the scenario's own claim (--expect):
               lost messages, each level change shows in the frames it uses within 1.5 s, and
               no cycle is unsafe
 
-Exit status 0 when all checks pass; the failures are printed.
+Runs on vigil-hil's default lockstep clock (deterministic, any build), or with --realtime on the
+wall clock. Exit status 0 when all checks pass; the failures are printed.
 """
 import argparse
 import bisect
@@ -212,12 +213,18 @@ def main():
                     choices=["approach", "camera_kill", "link_cut", "faults"])
     ap.add_argument("--camera", help="the killed camera (camera_kill)")
     ap.add_argument("--at", type=float, help="the fault's time (camera_kill, link_cut)")
-    ap.add_argument("--startup", default="20")
+    ap.add_argument("--realtime", action="store_true",
+                    help="run on the wall clock (default: vigil-hil's lockstep clock)")
+    ap.add_argument("--startup", help="vigil-hil --startup (default: 20 with --realtime, "
+                    "vigil-hil's own default in lockstep)")
     args = ap.parse_args()
 
     shutil.rmtree(args.out, ignore_errors=True)
-    cmd = [args.hil, "--scenario", args.scenario, "--out", args.out, "--realtime",
-           "--startup", args.startup]
+    cmd = [args.hil, "--scenario", args.scenario, "--out", args.out]
+    if args.realtime:
+        cmd += ["--realtime", "--startup", args.startup or "20"]
+    elif args.startup:
+        cmd += ["--startup", args.startup]
     if args.faults:
         cmd += ["--faults", args.faults]
     print(" ".join(cmd), flush=True)

@@ -47,6 +47,35 @@ TEST(WorldBus, SecondMappingReadsWhatTheFirstWrote) {
   std::remove(path.c_str());
 }
 
+// Lockstep: a camera capturing at the instant the robot steps reads the state from before that
+// instant, whichever of the two ran first.
+TEST(WorldBus, ReadsTheNewestStateStrictlyBeforeATime) {
+  const std::string path = temp_path("bus_before");
+  std::string error;
+  auto bus = WorldBus::create(path, 2, 0, error);
+  ASSERT_NE(bus, nullptr) << error;
+  RobotSample s;
+  const std::array<double, 2> a{0.1, 0.2}, b{0.3, 0.4};
+  ASSERT_TRUE(bus->write_robot(100, a));
+  EXPECT_FALSE(bus->read_robot_before(100, s));  // the only state is not before 100
+  ASSERT_TRUE(bus->read_robot_before(101, s));
+  EXPECT_EQ(s.t_ns, 100u);
+  ASSERT_TRUE(bus->write_robot(110, b));
+  ASSERT_TRUE(bus->read_robot_before(110, s));  // the robot stepped at 110: the state before
+  EXPECT_EQ(s.t_ns, 100u);
+  EXPECT_EQ(s.cycles, 1u);
+  EXPECT_EQ(s.q[0], a[0]);
+  EXPECT_EQ(s.q[1], a[1]);
+  ASSERT_TRUE(bus->read_robot_before(111, s));
+  EXPECT_EQ(s.t_ns, 110u);
+  EXPECT_EQ(s.cycles, 2u);
+  EXPECT_EQ(s.q[1], b[1]);
+  EXPECT_FALSE(bus->read_robot_before(100, s));  // older than both
+  ASSERT_TRUE(bus->read_robot(s));
+  EXPECT_EQ(s.t_ns, 110u);
+  std::remove(path.c_str());
+}
+
 TEST(WorldBus, RefusesFilesThatAreNotABus) {
   std::string error;
   EXPECT_EQ(WorldBus::open("/nonexistent/bus", error), nullptr);
