@@ -5,6 +5,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <vector>
 
 #include "shared/wire/bytes.hpp"
@@ -17,6 +19,27 @@
 namespace vigil::wire::test {
 
 using Bytes = std::vector<std::byte>;
+
+inline const float kNaN = std::numeric_limits<float>::quiet_NaN();
+inline const float kInf = std::numeric_limits<float>::infinity();
+
+// Takes buf by reference: the copy is made after the encoder (the other argument) has run.
+inline Bytes encoded(const Result<std::size_t>& r, const Bytes& buf) {
+  EXPECT_TRUE(r.ok()) << to_string(r.error);
+  return Bytes(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(r.value));
+}
+
+// Every strict prefix of a valid payload is rejected, and so is one trailing byte.
+inline void expect_length_exact(PayloadType type, const Bytes& p, const Limits& limits) {
+  ASSERT_EQ(validate_payload(type, p, limits), Error::kOk);
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    EXPECT_NE(validate_payload(type, std::span<const std::byte>(p).first(n), limits), Error::kOk)
+        << "prefix " << n << " of " << p.size();
+  }
+  Bytes longer = p;
+  longer.push_back(std::byte{0});
+  EXPECT_EQ(validate_payload(type, longer, limits), Error::kTrailingBytes);
+}
 
 inline Bytes bytes_of(std::initializer_list<int> v) {
   Bytes b;
