@@ -327,7 +327,7 @@ TEST(Fusion, OnlyADetectedObjectInAShadowMakesItsCameraImplausible) {
     bool b_chosen;
   };
   const Case cases[] = {
-      {level5_unseen(1, 1.0, in_b_shadow, inf, {}), true},          // only unseen space
+      {level5_unseen(1, 1.0, in_b_shadow, inf, geo::Vec3::Zero()), true},  // only unseen
       {level5_unseen(1, 1.0, in_b_shadow, 1.5, elsewhere), true},   // detected outside B's shadow
       {level5_unseen(1, 1.0, elsewhere, 1.5, in_b_shadow), false},  // detected inside, closer
       {level5_unseen(1, 1.0, elsewhere, 2.5, in_b_shadow), true},   // inside, but not closer
