@@ -30,7 +30,9 @@ hil_cli(bad_scenario 2 "position_count\\.yaml:[0-9]+: cameras\\[1\\]\\.position"
         ${PROJECT_SOURCE_DIR}/tests/hal/sim/bad_scenarios/position_count.yaml --out
         ${CMAKE_CURRENT_BINARY_DIR}/never)
 
-# --lockstep FILE:SLOT of the three processes a run starts: bad values are clear errors.
+# --lockstep FILE:SLOT of the three processes a run starts: bad values are clear errors. (The
+# aarch64 cross build has no gateway: there these host-side checks are left out.)
+if(TARGET vigil-cam AND TARGET vigil-gateway AND TARGET vigil-robot-sim)
 set(demo ${PROJECT_SOURCE_DIR}/hal/sim/scenarios/demo.yaml)
 set(board ${PROJECT_SOURCE_DIR}/boards/sim-host/board.yaml)
 set(no_clock /nonexistent/lockstep.clock:0)
@@ -63,6 +65,7 @@ lockstep_cli(robot_sim_no_file 2
              "--lockstep /nonexistent/lockstep\\.clock: lockstep: No such file"
              $<TARGET_FILE:vigil-robot-sim> --scenario ${demo} --slcan /dev/null --lockstep
              ${no_clock})
+endif()
 
 # Runs of the real processes, checked by independent Python (check_hil.py reads cycles.jsonl and
 # truth.jsonl). They run on vigil-hil's default lockstep clock: simulated time waits for every
