@@ -23,6 +23,15 @@
 namespace vigil::posix {
 namespace {
 
+#if defined(__aarch64__)
+// The lockstep clock is the host simulator's (vigil-hil runs on the host, never on a camera
+// board), and qemu-user, which runs this cross build's tests, does not deliver its shared
+// futex wake-ups between two mappings of the clock file: the waits hang. Visible, not silent.
+TEST(LockstepClock, HostOnly) {
+  GTEST_SKIP() << "lockstep clock: host simulator only; qemu-user hangs on its shared futexes";
+}
+#else
+
 constexpr std::uint64_t kWait = 10'000'000'000;  // 10 s: "forever" on a loaded machine
 
 std::string temp_path(const char* name) {
@@ -314,6 +323,8 @@ TEST(LockstepClock, SpecParsing) {
   }
   EXPECT_NE(error.find("not an integer in 0..31"), std::string::npos) << error;
 }
+
+#endif  // __aarch64__
 
 }  // namespace
 }  // namespace vigil::posix
