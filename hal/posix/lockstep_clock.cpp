@@ -43,9 +43,13 @@ void futex_wake_all(std::atomic<std::uint32_t>& a) {
   syscall(SYS_futex, word(a), FUTEX_WAKE, INT_MAX, nullptr, nullptr, 0);
 }
 
-LockstepLayout* map_file(int fd) {
+// Maps the clock file; on failure closes fd, says why in error and returns null.
+LockstepLayout* map_file(int fd, const std::string& path, std::string& error) {
   void* p = mmap(nullptr, sizeof(LockstepLayout), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  return p == MAP_FAILED ? nullptr : static_cast<LockstepLayout*>(p);
+  if (p != MAP_FAILED) return static_cast<LockstepLayout*>(p);
+  error = path + ": lockstep: mmap: " + std::strerror(errno);
+  ::close(fd);
+  return nullptr;
 }
 
 std::uint64_t released_now(const LockstepLayout& m) {
@@ -97,12 +101,8 @@ std::unique_ptr<LockstepClock> LockstepClock::open(const std::string& path, int 
     ::close(fd);
     return nullptr;
   }
-  LockstepLayout* m = map_file(fd);
-  if (m == nullptr) {
-    error = path + ": lockstep: mmap: " + std::strerror(errno);
-    ::close(fd);
-    return nullptr;
-  }
+  LockstepLayout* m = map_file(fd, path, error);
+  if (m == nullptr) return nullptr;
   auto fail = [&](const std::string& why) -> std::unique_ptr<LockstepClock> {
     error = path + ": lockstep: " + why;
     munmap(m, sizeof(LockstepLayout));
@@ -193,12 +193,8 @@ std::unique_ptr<LockstepMaster> LockstepMaster::create(const std::string& path, 
     if (fd >= 0) ::close(fd);
     return nullptr;
   }
-  LockstepLayout* m = map_file(fd);
-  if (m == nullptr) {
-    error = path + ": lockstep: mmap: " + std::strerror(errno);
-    ::close(fd);
-    return nullptr;
-  }
+  LockstepLayout* m = map_file(fd, path, error);
+  if (m == nullptr) return nullptr;
   // The zero-filled file is a valid object representation of the atomics (all lock-free).
   m = new (m) LockstepLayout{};
   m->slot_count.store(static_cast<std::uint32_t>(slots));
