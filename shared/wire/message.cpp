@@ -13,6 +13,7 @@ bool is_known(PayloadType t) {
     case PayloadType::kObjectPoints:
     case PayloadType::kHullVertices:
     case PayloadType::kMinimumDistance:
+    case PayloadType::kForegroundThresholds:
     case PayloadType::kCameraStatus:
     case PayloadType::kRobotState:
     case PayloadType::kConfiguration:

@@ -20,7 +20,7 @@ inline constexpr std::uint16_t kBroadcast = 0xFFFFu;  // destination: every rece
 inline constexpr std::uint16_t kNoSource = 0xFFFFu;   // never a valid source id
 
 // Payload types. 0..5 are the paper's Table I levels (camera -> gateway, the type number is the
-// level that produces it); 32.. flow gateway -> camera.
+// level that produces it); 6 a depth camera's foreground thresholds; 32.. flow gateway -> camera.
 enum class PayloadType : std::uint8_t {
   kRawImage = 0,
   kSegmentationImage = 1,
@@ -28,6 +28,7 @@ enum class PayloadType : std::uint8_t {
   kObjectPoints = 3,
   kHullVertices = 4,
   kMinimumDistance = 5,
+  kForegroundThresholds = 6,
   kCameraStatus = 16,
   kRobotState = 32,
   kConfiguration = 33,

@@ -26,6 +26,10 @@ Error validate_payload(PayloadType type, std::span<const std::byte> payload, con
       MinimumDistance d;
       return decode_minimum_distance(payload, d);
     }
+    case PayloadType::kForegroundThresholds: {
+      ThresholdsInfo info;
+      return decode_thresholds(payload, limits, info, {});
+    }
     case PayloadType::kCameraStatus: {
       CameraStatus s;
       return decode_camera_status(payload, s);

@@ -12,6 +12,7 @@
 #include "shared/wire/payload_image.hpp"
 #include "shared/wire/payload_objects.hpp"
 #include "shared/wire/payload_status.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 
 namespace vigil::wire {
 

@@ -28,6 +28,9 @@ struct FrameInfo {
   std::uint32_t robot_state_sequence = kNoRobotState;  // robot state used for B.a / C.b
   std::uint16_t flags = 0;                             // frame_flag bits
   CameraKind camera = CameraKind::kDepth;
+  // Depth: generation (1..255) of the foreground thresholds the frame was segmented with
+  // (payload type 6, PROTOCOL.md 5.9); 0 = none. Colour: always 0.
+  std::uint8_t thresholds = 0;
   friend bool operator==(const FrameInfo&, const FrameInfo&) = default;
 };
 inline constexpr std::size_t kFrameInfoSize = 12;
@@ -38,27 +41,30 @@ inline void write_frame_info(ByteWriter& w, const FrameInfo& f) {
   w.u32(f.robot_state_sequence);
   w.u16(f.flags);
   w.u8(static_cast<std::uint8_t>(f.camera));
-  w.u8(0);
+  w.u8(f.thresholds);
 }
 inline bool valid_camera_kind(std::uint8_t k) {
   return k <= 1;
 }
-// kTruncated, kReservedNonZero (undefined flag or reserved byte), kBadValue (camera kind).
+// kTruncated, kReservedNonZero (undefined flag bit), kBadValue (camera kind, a colour camera's
+// thresholds generation).
 inline Error read_frame_info(ByteReader& r, FrameInfo& f) {
   f.frame_number = r.u32();
   f.robot_state_sequence = r.u32();
   f.flags = r.u16();
   const std::uint8_t kind = r.u8();
-  const std::uint8_t reserved = r.u8();
+  f.thresholds = r.u8();
   if (!r.ok()) return Error::kTruncated;
-  if ((f.flags & ~frame_flag::kDefined) != 0 || reserved != 0) return Error::kReservedNonZero;
+  if ((f.flags & ~frame_flag::kDefined) != 0) return Error::kReservedNonZero;
   if (!valid_camera_kind(kind)) return Error::kBadValue;
   f.camera = static_cast<CameraKind>(kind);
+  if (f.camera == CameraKind::kColour && f.thresholds != 0) return Error::kBadValue;
   return Error::kOk;
 }
 inline bool valid_frame_info(const FrameInfo& f) {
   return (f.flags & ~frame_flag::kDefined) == 0 &&
-         valid_camera_kind(static_cast<std::uint8_t>(f.camera));
+         valid_camera_kind(static_cast<std::uint8_t>(f.camera)) &&
+         (f.camera == CameraKind::kDepth || f.thresholds == 0);
 }
 
 // The receiver's fixed capacities (from the board / gateway configuration). A payload whose

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
+#include <limits>
 #include <memory>
 #include <new>
 #include <span>
@@ -34,11 +36,11 @@ using namespace vigil::wire;
     }                                                                           \
   } while (0)
 
-constexpr PayloadType kTypes[] = {PayloadType::kRawImage,      PayloadType::kSegmentationImage,
-                                  PayloadType::kObjectPixels,  PayloadType::kObjectPoints,
-                                  PayloadType::kHullVertices,  PayloadType::kMinimumDistance,
-                                  PayloadType::kCameraStatus,  PayloadType::kRobotState,
-                                  PayloadType::kConfiguration, PayloadType::kTimeReference};
+constexpr PayloadType kTypes[] = {
+    PayloadType::kRawImage,      PayloadType::kSegmentationImage,   PayloadType::kObjectPixels,
+    PayloadType::kObjectPoints,  PayloadType::kHullVertices,        PayloadType::kMinimumDistance,
+    PayloadType::kCameraStatus,  PayloadType::kRobotState,          PayloadType::kConfiguration,
+    PayloadType::kTimeReference, PayloadType::kForegroundThresholds};
 
 Limits fuzz_limits() {
   Limits l;
@@ -112,6 +114,15 @@ Error decode_and_reencode(PayloadType type, std::span<const std::byte> p, std::s
       if (e != Error::kOk) break;
       r = encode_object_points(i.frame, std::span(o.objects).first(i.object_count),
                                std::span(o.points).first(i.total_count), o.reencoded);
+      break;
+    }
+    case PayloadType::kForegroundThresholds: {
+      ThresholdsInfo i;
+      e = decode_thresholds(p, l, i, {});  // validate, then copy exactly width x height
+      if (e != Error::kOk) break;
+      const auto t = std::span(o.range).first(std::size_t{i.width} * i.height);
+      e = decode_thresholds(p, l, i, t);
+      if (e == Error::kOk) r = encode_thresholds(i, t, o.reencoded);
       break;
     }
     case PayloadType::kMinimumDistance: {
@@ -269,7 +280,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       feeder.feed(b);
     });
   } else if (rest.size() >= 3) {
-    const PayloadType type = kTypes[std::to_integer<unsigned>(rest[0]) % 10];
+    const PayloadType type = kTypes[std::to_integer<unsigned>(rest[0]) % std::size(kTypes)];
     const std::size_t max_datagram = 33 + load_u16(rest.data() + 1) % 1440;
     const std::span<const std::byte> payload = rest.subspan(3);
     check_payload(type, payload);
@@ -355,6 +366,9 @@ int main(int argc, char** argv) {
   c.config_id = 1;
   payload_seed(8, encode_configuration(c, buf).value);
   payload_seed(9, encode_time_reference(TimeReference{}, buf).value);
+  const std::vector<float> thresholds{0.5f,   1.0f, std::numeric_limits<float>::infinity(),
+                                      -0.25f, 2.0f, 3.0f};
+  payload_seed(10, encode_thresholds({1, 3, 2}, thresholds, buf).value);
 
   // Datagram streams (modes 0 and 2): a 3-fragment raw image and two small messages.
   std::vector<std::byte> msg(kMessageHeaderSize + raw_image_size(CameraKind::kDepth, 10, 6));

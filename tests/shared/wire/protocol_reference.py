@@ -12,7 +12,11 @@ command line, each datagram prefixed by its length as u16 little-endian:
   seq 44: raw depth image 8 x 5 with amplitude (revision 2, format 3): as seq 40, amplitude
           0.125 * (i % 8) where valid (0 where invalid);
   seq 45: object points with amplitude (revision 2), depth: one detected object, near point
-          (1, 2, 3), far point (2, 4, 6), amplitude 0.75."""
+          (1, 2, 3), far point (2, 4, 6), amplitude 0.75;
+  seq 46: foreground thresholds 4 x 3 (revision 3, type 6), generation 3: pixel i's threshold
+          0.5 * i, pixel 5's +infinity (unknown background);
+  seq 47: segmentation image 4 x 3, depth with amplitude, frame info thresholds generation 3:
+          range 1.0 + i, amplitude 0.5, every pixel valid, pixel 2 foreground."""
 import os
 import struct
 import sys
@@ -23,8 +27,8 @@ from crc32c_reference import crc32c  # noqa: E402
 SOURCE, SESSION = 5, 0x1234
 
 
-def frame_info(frame, robot_seq=0xFFFFFFFF, flags=0, camera=0):
-    return struct.pack("<IIHBB", frame, robot_seq, flags, camera, 0)
+def frame_info(frame, robot_seq=0xFFFFFFFF, flags=0, camera=0, thresholds=0):
+    return struct.pack("<IIHBB", frame, robot_seq, flags, camera, thresholds)
 
 
 def message(ptype, seq, capture, send, payload, dest=0):
@@ -82,11 +86,22 @@ def main(path):
                   struct.pack("<fff", 1, 2, 3) + struct.pack("<fff", 2, 4, 6) +
                   struct.pack("<f", 0.75))
 
+    thresholds = (struct.pack("<BBHHH", 3, 0, 0, 4, 3) +
+                  b"".join(struct.pack("<f", float("inf") if i == 5 else 0.5 * i)
+                           for i in range(12)))
+
+    segmentation = (frame_info(6, thresholds=3) + struct.pack("<HHBBH", 4, 3, 2, 0, 0) +
+                    b"".join(struct.pack("<f", 1.0 + i) for i in range(12)) +
+                    b"".join(struct.pack("<f", 0.5) for i in range(12)) +
+                    bit_plane([True] * 12) + bit_plane([i == 2 for i in range(12)]))
+
     stream = list(reversed(datagrams(message(0, 40, 1000, 2000, raw), 100)))
     stream += datagrams(message(2, 41, 3000, 4000, pixels))
     stream += datagrams(message(5, 43, 5000, 6000, distance))
     stream += datagrams(message(0, 44, 7000, 8000, raw_amp))
     stream += datagrams(message(3, 45, 9000, 9500, points_amp))
+    stream += datagrams(message(6, 46, 9600, 9700, thresholds))
+    stream += datagrams(message(1, 47, 9800, 9900, segmentation))
     with open(path, "wb") as f:
         for d in stream:
             f.write(struct.pack("<H", len(d)) + d)

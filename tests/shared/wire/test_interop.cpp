@@ -36,7 +36,9 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
 
   EndpointConfig c = camera_endpoint(5);
   c.allowed_types |= type_bit(PayloadType::kObjectPixels) | type_bit(PayloadType::kRawImage) |
-                     type_bit(PayloadType::kObjectPoints);
+                     type_bit(PayloadType::kObjectPoints) |
+                     type_bit(PayloadType::kForegroundThresholds) |
+                     type_bit(PayloadType::kSegmentationImage);
   auto ep = std::make_unique<FixedEndpoint<4096, 64>>(c);
   std::vector<Reception> got;
   std::vector<Bytes> payloads;
@@ -53,8 +55,8 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
     }
     at += 2 + n;
   }
-  ASSERT_EQ(got.size(), 5u);
-  EXPECT_EQ(ep->stats().fragments_stored, ep->stats().datagrams - 5);
+  ASSERT_EQ(got.size(), 7u);
+  EXPECT_EQ(ep->stats().fragments_stored, ep->stats().datagrams - 7);
   EXPECT_EQ(got[0].header.sequence, 40u);
   EXPECT_EQ(got[0].header.capture_ns, 1000u);
   EXPECT_EQ(got[0].header.send_ns, 2000u);
@@ -117,6 +119,26 @@ TEST(Interop, AcceptsAnIndependentSendersDatagrams) {
   EXPECT_EQ(points[0], (Point3f{1, 2, 3}));
   EXPECT_EQ(points[1], (Point3f{2, 4, 6}));
   EXPECT_EQ(pair_amplitude[0], 0.75f);
+
+  // Revision 3: foreground thresholds and the frame's generation (PROTOCOL.md 5.1, 5.9).
+  ThresholdsInfo ti;
+  std::vector<float> threshold(12, -1.0f);
+  ASSERT_EQ(decode_thresholds(payloads[5], limits, ti, threshold), Error::kOk);
+  EXPECT_EQ(ti, (ThresholdsInfo{3, 4, 3}));
+  for (std::size_t i = 0; i < 12; ++i)
+    EXPECT_EQ(threshold[i], i == 5 ? kInf : 0.5f * static_cast<float>(i)) << i;
+  SegmentationInfo si;
+  std::vector<float> seg_range(12), seg_amplitude(12);
+  std::vector<std::uint8_t> seg_valid(12), foreground(12);
+  ASSERT_EQ(
+      decode_segmentation(payloads[6], limits, si, foreground, seg_range, seg_valid, seg_amplitude),
+      Error::kOk);
+  EXPECT_EQ(si.frame.thresholds, 3);
+  EXPECT_EQ(si.frame.frame_number, 6u);
+  EXPECT_TRUE(si.has_amplitude);
+  EXPECT_EQ(seg_range[11], 12.0f);
+  EXPECT_EQ(foreground[2], 1);
+  EXPECT_EQ(foreground[3], 0);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ TEST(Message, SealRejectsBadArguments) {
   h.capture_ns = h.send_ns + 1;
   EXPECT_EQ(seal_message(h, m, 3).error, Error::kBadArgument);
   h = example_header();
-  h.type = static_cast<PayloadType>(6);
+  h.type = static_cast<PayloadType>(7);
   EXPECT_EQ(seal_message(h, m, 3).error, Error::kBadArgument);
   EXPECT_EQ(seal_message(example_header(), std::span<std::byte>(m).first(46), 3).error,
             Error::kNoSpace);
@@ -112,7 +112,7 @@ TEST(Message, FieldChecksBehindTheCrc) {
   EXPECT_EQ(open_message(altered(msg_layout::kMagic, 0x57), h), Error::kBadMagic);
   EXPECT_EQ(open_message(altered(msg_layout::kVersion, 2), h), Error::kBadVersion);
   EXPECT_EQ(open_message(altered(msg_layout::kReserved, 1), h), Error::kReservedNonZero);
-  EXPECT_EQ(open_message(altered(msg_layout::kType, 6), h), Error::kUnknownType);
+  EXPECT_EQ(open_message(altered(msg_layout::kType, 7), h), Error::kUnknownType);
   EXPECT_EQ(open_message(altered(msg_layout::kType, 255), h), Error::kUnknownType);
   Bytes m = kExample;
   store_u32(m.data() + msg_layout::kSession, 0);

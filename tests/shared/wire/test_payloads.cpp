@@ -119,8 +119,12 @@ TEST(Payload, MinimumDistanceValues) {
   store_u16(p.data() + 8, 0x0100);  // undefined frame flag
   EXPECT_EQ(decode_minimum_distance(p, out), Error::kReservedNonZero);
   p = good;
-  p[11] = std::byte{1};  // frame info reserved byte
-  EXPECT_EQ(decode_minimum_distance(p, out), Error::kReservedNonZero);
+  p[11] = std::byte{7};  // a depth camera's thresholds generation (revision 3)
+  ASSERT_EQ(p[10], std::byte{0});
+  EXPECT_EQ(decode_minimum_distance(p, out), Error::kOk);
+  EXPECT_EQ(out.frame.thresholds, 7);
+  p[10] = std::byte{1};  // a colour camera has no thresholds
+  EXPECT_EQ(decode_minimum_distance(p, out), Error::kBadValue);
   p = good;
   p[10] = std::byte{2};  // camera kind
   EXPECT_EQ(decode_minimum_distance(p, out), Error::kBadValue);
