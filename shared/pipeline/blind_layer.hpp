@@ -100,6 +100,11 @@ class BlindLayer {
   // O(pixels x 6 ray computations + tiles x clip) per pass, one more pass per doubling on
   // overflow.
   bool update(std::span<const float> threshold);
+  // No pieces (as before the first update()).
+  void clear() {
+    count_ = 0;
+    overflow_ = false;
+  }
 
   std::span<const geo::Polytope* const> pieces() const { return {pointers_.data(), count_}; }
   // True when p lies in some piece (within tol metres). O(pieces).

@@ -238,8 +238,21 @@ struct CameraPipeline::Impl {
   RobotRenderer renderer;
   UnseenSpace outside;
   // Depth: the blind layer behind the foreground thresholds (blind_layer.hpp), static unseen
-  // pieces recomputed whenever the thresholds change; empty before finish_learning().
+  // pieces recomputed whenever the thresholds change; empty before finish_learning() (camera)
+  // or adopt_thresholds() (gateway). blind_state says whose thresholds built it.
   std::optional<BlindLayer> blind_layer;
+  enum class BlindState : std::uint8_t { kNone, kOwn, kAdopted } blind_state = BlindState::kNone;
+  std::uint8_t thresholds_generation = 0;  // of the own thresholds: 1..255, 0 before learning
+  // The own segmenter's thresholds changed (learning, a new margin): new blind layer, next
+  // generation (PROTOCOL.md 5.9). No heap.
+  void own_thresholds_changed() {
+    rebuild_own_blind_layer();
+    thresholds_generation = thresholds_generation == 255 ? 1 : thresholds_generation + 1;
+  }
+  void rebuild_own_blind_layer() {
+    blind_layer->update(depth_segmenter->foreground_threshold());
+    blind_state = BlindState::kOwn;
+  }
   // Set when a static unseen piece found no slot (hull_ptrs is sized so that this cannot happen):
   // the frame is then degraded and its distance 0, never a piece silently left out.
   bool static_truncated = false;
@@ -569,6 +582,9 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   r.level = level;
   r.info.frame_number = meta.frame_number;
   r.info.camera = depth ? wire::CameraKind::kDepth : wire::CameraKind::kColour;
+  // The thresholds this frame is segmented with (PROTOCOL.md 5.1); the gateway's own runs name
+  // none.
+  r.info.thresholds = depth && !gateway ? thresholds_generation : 0;
   ++counters.frames;
   const ImageView<std::uint8_t> cls(width, height, classes);
   StageTimer timer(r);
@@ -776,7 +792,7 @@ void CameraPipeline::finish_learning() {
     p.use_amplitude = !model.amplitude.empty();
     m.depth_segmenter.emplace(model, p);
     m.depth_learner.reset();
-    m.blind_layer->update(m.depth_segmenter->foreground_threshold());
+    m.own_thresholds_changed();
   } else {
     if (!m.colour_learner) throw std::logic_error("CameraPipeline: background already learned");
     ColourSegmentParams p;
@@ -789,6 +805,8 @@ void CameraPipeline::finish_learning() {
 bool CameraPipeline::configure(const PipelineSettings& settings) {
   Impl& m = *impl_;
   if (!valid_settings(settings)) return false;
+  const bool new_margin = settings.depth_k_sigma != m.settings.depth_k_sigma ||
+                          settings.depth_min_margin_m != m.settings.depth_min_margin_m;
   if (m.depth_segmenter &&
       !m.depth_segmenter->set_range_margin(settings.depth_k_sigma, settings.depth_min_margin_m)) {
     return false;
@@ -798,9 +816,37 @@ bool CameraPipeline::configure(const PipelineSettings& settings) {
     return false;
   }
   m.settings = settings;
-  // New range margin: new thresholds, new blind layer (no heap).
-  if (m.depth_segmenter) m.blind_layer->update(m.depth_segmenter->foreground_threshold());
+  // New range margin: new thresholds, new blind layer, a new generation (no heap).
+  if (m.depth_segmenter && new_margin) m.own_thresholds_changed();
   return true;
+}
+
+std::span<const float> CameraPipeline::foreground_thresholds() const {
+  return impl_->depth_segmenter ? impl_->depth_segmenter->foreground_threshold()
+                                : std::span<const float>{};
+}
+
+std::uint8_t CameraPipeline::thresholds_generation() const {
+  return impl_->thresholds_generation;
+}
+
+bool CameraPipeline::adopt_thresholds(std::span<const float> threshold) {
+  Impl& m = *impl_;
+  if (!m.depth || threshold.size() != m.pixel_count) return false;
+  m.blind_layer->update(threshold);
+  m.blind_state = Impl::BlindState::kAdopted;
+  return true;
+}
+
+void CameraPipeline::forget_thresholds() {
+  Impl& m = *impl_;
+  if (m.blind_state != Impl::BlindState::kAdopted) return;
+  m.blind_layer->clear();
+  m.blind_state = Impl::BlindState::kNone;
+}
+
+bool CameraPipeline::has_adopted_thresholds() const {
+  return impl_->blind_state == Impl::BlindState::kAdopted;
 }
 
 const PipelineSettings& CameraPipeline::settings() const {
@@ -858,8 +904,12 @@ const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classe
 
 const FrameResult& CameraPipeline::complete(const DepthFrame& frame, const FrameMeta& meta,
                                             const RobotJoints* robot) {
-  if (!impl_->depth) throw std::invalid_argument("CameraPipeline: depth frame for a colour camera");
-  return impl_->run(&frame, nullptr, meta, robot, true);
+  Impl& m = *impl_;
+  if (!m.depth) throw std::invalid_argument("CameraPipeline: depth frame for a colour camera");
+  m.require_learned();
+  // Segmented here with the own thresholds: the blind layer must be theirs (once per switch).
+  if (m.blind_state != Impl::BlindState::kOwn) m.rebuild_own_blind_layer();
+  return m.run(&frame, nullptr, meta, robot, true);
 }
 
 const FrameResult& CameraPipeline::complete(const BayerFrame& frame, const FrameMeta& meta,

@@ -194,6 +194,23 @@ class CameraPipeline {
                               const RobotJoints* robot);
   const FrameResult& complete(const BayerFrame& frame, const FrameMeta& meta,
                               const RobotJoints* robot);
+  // Foreground thresholds (PROTOCOL.md 5.9, issue 4: the gateway needs them to know what a depth
+  // camera's segmentation cannot see). Camera: the own thresholds (empty for a colour camera or
+  // before finish_learning()) and their generation, 1..255 (+1 whenever they change:
+  // finish_learning(), configure() with a new noise factor or margin; 0 before), which every
+  // depth frame names in its info (FrameInfo::thresholds).
+  std::span<const float> foreground_thresholds() const;
+  std::uint8_t thresholds_generation() const;
+  // Gateway: builds the blind layer from a camera's thresholds (one per pixel), for complete()
+  // from that camera's segmentation images and for its level-4/5 virtual part (no heap; the
+  // blind layer's update(), about 1.4 ms for a PMD). false (nothing changed) for a colour camera
+  // or a wrong count. forget_thresholds() drops adopted ones (no blind pieces then, the caller
+  // refuses such frames: camera_completer.hpp). complete() from a frame (level 0) rebuilds the
+  // blind layer from the gateway's own thresholds first when they are not in use.
+  bool adopt_thresholds(std::span<const float> threshold);
+  void forget_thresholds();
+  bool has_adopted_thresholds() const;
+
   // The occupancy of the last process() / complete() call (see Occupancy).
   const Occupancy& occupancy() const;
   bool background_learned() const;  // finish_learning() has run
