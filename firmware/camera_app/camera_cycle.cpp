@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "shared/wire/payload_status.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 
 namespace vigil::firmware {
 
@@ -68,6 +69,11 @@ CameraCycle::CameraCycle(hal::FrameSource& source, hal::DatagramLink& link, hal:
                                 " frames, the camera model expects " + std::to_string(in.width) +
                                 "x" + std::to_string(in.height) + (depth_ ? " depth" : " colour"));
   }
+  if (depth_ && sender_.payload_area().size() <
+                    wire::thresholds_size(static_cast<std::uint16_t>(in.width),
+                                          static_cast<std::uint16_t>(in.height))) {
+    throw std::invalid_argument("camera cycle: no room for the foreground thresholds message");
+  }
 }
 
 void CameraCycle::apply_configuration() {
@@ -122,6 +128,34 @@ bool CameraCycle::send_level(const hal::Frame& frame, const pipeline::FrameResul
                    std::max(capture_system_ns, control_.to_system_time(clock_.now_ns())));
   stats_.record(kSendStage, steady_ns() - t1);
   return sent;
+}
+
+void CameraCycle::send_thresholds_if_due(const pipeline::FrameResult& r,
+                                         std::uint64_t capture_system_ns) {
+  const bool segmented_here = depth_ && r.level >= 1 && r.level <= 4;
+  if (!segmented_here || r.info.thresholds == 0) {
+    thresholds_sent_generation_ = 0;  // back to levels 1..4 later: send before the first frame
+    return;
+  }
+  const bool due = r.info.thresholds != thresholds_sent_generation_ ||
+                   capture_system_ns >= thresholds_sent_ns_ + config_.thresholds_period_ns;
+  if (!due) return;
+  const std::uint64_t now = std::max(capture_system_ns, control_.to_system_time(clock_.now_ns()));
+  const auto& in = pipeline_.camera().intrinsics;
+  const wire::ThresholdsInfo info{r.info.thresholds, static_cast<std::uint16_t>(in.width),
+                                  static_cast<std::uint16_t>(in.height)};
+  const auto enc =
+      wire::encode_thresholds(info, pipeline_.foreground_thresholds(), sender_.payload_area());
+  if (!enc.ok()) {
+    ++counters_.encode_errors;
+    return;
+  }
+  // The gateway refuses this generation's frames until it has the message: one the link refused
+  // is tried again with the next frame, one lost on the network within the period.
+  if (!sender_.send(link_, wire::PayloadType::kForegroundThresholds, enc.value, now, now)) return;
+  thresholds_sent_generation_ = r.info.thresholds;
+  thresholds_sent_ns_ = capture_system_ns;
+  ++counters_.thresholds_sent;
 }
 
 void CameraCycle::send_status(const pipeline::FrameResult* r, std::uint64_t capture_system_ns,
@@ -202,6 +236,7 @@ CycleOutcome CameraCycle::run_once() {
   } else {
     if ((r->info.flags & wire::frame_flag::kCapacityOverflow) != 0) ++counters_.overflow_frames;
     ++counters_.level_frames[std::clamp(r->level, 0, 5)];
+    send_thresholds_if_due(*r, capture_sys);
     send_level(frame, *r, capture_sys);
   }
   source_.enqueue(frame);

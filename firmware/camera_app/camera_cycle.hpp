@@ -33,6 +33,9 @@ struct CycleConfig {
   std::size_t max_datagram = 1472;
   std::uint64_t dequeue_timeout_ns = 1'000'000'000;
   int robot_dof = 0;  // joints in a robot state (the robot model's dof)
+  // Depth cameras at levels 1..4 repeat their foreground thresholds at least this often
+  // (PROTOCOL.md 5.9), besides sending them on every change and level switch.
+  std::uint64_t thresholds_period_ns = 1'000'000'000;
 };
 
 enum class CycleOutcome : std::uint8_t { kFrame, kTimeout, kEnd, kError };
@@ -56,6 +59,7 @@ struct CycleCounters {
   std::uint64_t configs_applied = 0;
   std::uint64_t configs_rejected = 0;
   std::uint64_t fallback_robot_frames = 0;  // robot state from the fallback (standalone)
+  std::uint64_t thresholds_sent = 0;        // type-6 messages (depth, levels 1..4)
   std::uint64_t level_frames[6] = {};
 };
 
@@ -83,6 +87,9 @@ class CameraCycle {
                   std::uint64_t capture_system_ns);
   void send_status(const pipeline::FrameResult* r, std::uint64_t capture_system_ns,
                    std::uint64_t cycle_ns);
+  // Depth, levels 1..4: the thresholds the frame was segmented with, when new to the gateway or
+  // due again (PROTOCOL.md 5.9).
+  void send_thresholds_if_due(const pipeline::FrameResult& r, std::uint64_t capture_system_ns);
 
   hal::FrameSource& source_;
   hal::DatagramLink& link_;
@@ -101,6 +108,8 @@ class CameraCycle {
   std::uint32_t config_id_ = 0;
   bool config_rejected_ = false;
   bool capture_error_ = false;
+  std::uint8_t thresholds_sent_generation_ = 0;  // 0: none sent, or the level left 1..4
+  std::uint64_t thresholds_sent_ns_ = 0;
 };
 
 // Stage names for StageStats, in CycleStage order.

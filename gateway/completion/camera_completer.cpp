@@ -13,6 +13,7 @@
 #include "shared/wire/payload_image.hpp"
 #include "shared/wire/payload_objects.hpp"
 #include "shared/wire/payload_status.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 
 namespace vigil::completion {
 
@@ -80,6 +81,8 @@ std::string_view to_string(CompletionError e) {
       return "no usable robot state: the robot's shadow is unknown";
     case CompletionError::kPoolOverflow:
       return "more pieces than the pool holds";
+    case CompletionError::kNoThresholds:
+      return "depth frame without the foreground thresholds it was segmented with";
   }
   return "?";
 }
@@ -143,6 +146,7 @@ CameraCompleter::CameraCompleter(std::uint16_t camera_id, const cam::CameraModel
     valid_.assign(pixel_count_, 0);
     zero_range_.assign(pixel_count_, 0.0f);
     amplitude_.assign(pixel_count_, kNoAmplitude);
+    thresholds_.assign(pixel_count_, 0.0f);
     sample_amplitude_.assign(capacity_.max_pixels, 0.0f);
   } else {
     bayer_.assign(pixel_count_, 0);
@@ -251,6 +255,41 @@ bool CameraCompleter::check_frame(const wire::FrameInfo& f, CompletionError& e) 
   return true;
 }
 
+bool CameraCompleter::thresholds_known(const wire::FrameInfo& f) const {
+  // Only with the thresholds the frame was segmented with, else its blind layer would be
+  // claimed free (PROTOCOL.md 5.9). Colour cameras have none.
+  return !depth_ || (f.thresholds != 0 && f.thresholds == thresholds_generation_);
+}
+
+// --- foreground thresholds (depth) -------------------------------------------------------------
+
+bool CameraCompleter::set_thresholds(std::span<const std::byte> payload) {
+  wire::ThresholdsInfo info;
+  wire::Error e = wire::Error::kBadValue;
+  if (depth_) e = wire::decode_thresholds(payload, image_limits_, info, {});
+  CompletionError ce = depth_ ? from_wire(e) : CompletionError::kWrongCameraKind;
+  if (e == wire::Error::kOk && (info.width != width_ || info.height != height_)) {
+    ce = CompletionError::kShapeMismatch;
+  } else if (e == wire::Error::kOk) {
+    (void)wire::decode_thresholds(payload, image_limits_, info, thresholds_);
+    if (pipe_->adopt_thresholds(thresholds_)) {
+      thresholds_generation_ = info.generation;
+      ++counters_.thresholds_received;
+      return true;
+    }
+    ce = CompletionError::kShapeMismatch;
+  }
+  // A bad thresholds message changes nothing: the kept ones (if any) still name their generation.
+  thresholds_error_ = ce;
+  ++counters_.thresholds_refused;
+  return false;
+}
+
+void CameraCompleter::forget_thresholds() {
+  pipe_->forget_thresholds();
+  thresholds_generation_ = 0;
+}
+
 const fusion::CameraOccupancy& CameraCompleter::safe_state(int level, std::uint64_t capture_ns,
                                                            CompletionError e) {
   error_ = e;
@@ -279,6 +318,9 @@ const fusion::CameraOccupancy& CameraCompleter::safe_state(int level, std::uint6
       break;
     case CompletionError::kPoolOverflow:
       ++counters_.pool_overflow;
+      break;
+    case CompletionError::kNoThresholds:
+      ++counters_.no_thresholds;
       break;
     case CompletionError::kOk:
       break;
@@ -430,6 +472,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_segmentation(
   if (!check_frame(info.frame, ce)) return safe_state(1, capture_ns, ce);
   if (info.width != width_ || info.height != height_)
     return safe_state(1, capture_ns, CompletionError::kShapeMismatch);
+  if (!thresholds_known(info.frame))
+    return safe_state(1, capture_ns, CompletionError::kNoThresholds);
   frame_ = info.frame;
   // A degraded level-1 frame may be a corrupt one, whose segmentation the camera set all
   // invalid (the mask then says nothing): every ray unseen. (Colour: also a clamped gain.)
@@ -603,6 +647,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_pixels(
   if (!check_frame(info.frame, ce)) return safe_state(2, capture_ns, ce);
   if (info.width != width_ || info.height != height_)
     return safe_state(2, capture_ns, CompletionError::kShapeMismatch);
+  if (!thresholds_known(info.frame))
+    return safe_state(2, capture_ns, CompletionError::kNoThresholds);
   frame_ = info.frame;
   return from_rebuilt(2, capture_ns, info.object_count, info.has_amplitude, robot);
 }
@@ -619,6 +665,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_points(
   if (e != wire::Error::kOk) return safe_state(3, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
   if (!check_frame(info.frame, ce)) return safe_state(3, capture_ns, ce);
+  if (!thresholds_known(info.frame))
+    return safe_state(3, capture_ns, CompletionError::kNoThresholds);
   frame_ = info.frame;
   // Each pair back to its pixel (far point projected, rounded) and range (level-2 form).
   const geo::Vec3 f = camera_.focal_point();
@@ -663,6 +711,8 @@ const fusion::CameraOccupancy& CameraCompleter::complete_hulls(std::span<const s
   if (e != wire::Error::kOk) return safe_state(4, capture_ns, from_wire(e));
   CompletionError ce = CompletionError::kOk;
   if (!check_frame(info.frame, ce)) return safe_state(4, capture_ns, ce);
+  if (!thresholds_known(info.frame))
+    return safe_state(4, capture_ns, CompletionError::kNoThresholds);
   frame_ = info.frame;
   // B.a here: the robot's shadow cones (and the outside pieces) first.
   std::size_t n = 0;

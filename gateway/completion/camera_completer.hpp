@@ -62,10 +62,19 @@
 // a filled-in pixel of a reduced object gets kNoAmplitude (1: B.a's fixed-sigma tolerance, the
 // narrowest, so such pixels are the last to be explained away as robot).
 //
+// Blind layer (depth cameras, PROTOCOL.md 5.9): a background pixel's ray is known free only in
+// front of its foreground threshold; behind it lies the camera's blind layer (blind_layer.hpp),
+// unseen space. Level 0: the gateway segments with its own learned thresholds and builds the
+// layer from them. Levels 1..4: the camera segmented, so its thresholds are needed: the camera
+// sends them (type 6, set_thresholds()) and every frame names their generation; a frame whose
+// generation is 0 or not the kept one gets the safe state (kNoThresholds). Level 5: the blind
+// pieces of the kept thresholds, if any, join the virtual part (more space in which another
+// camera's detected object refutes this camera's distance: only ever more conservative).
+//
 // Safe state (bad payload, wrong camera kind, shape mismatch, counts beyond capacity, level 0
-// before learning, level 5 without a robot state, a pool overflow): valid = false and one piece,
-// the whole monitored volume as kUnseen, so a consumer that ignores `valid` still stays safe;
-// last_error() says why, counters() count it.
+// before learning, depth levels 1..4 without their thresholds, level 5 without a robot state, a
+// pool overflow): valid = false and one piece, the whole monitored volume as kUnseen, so a
+// consumer that ignores `valid` still stays safe; last_error() says why, counters() count it.
 //
 // Memory: everything at construction (pipeline, wire buffers for the capacities, hull pool, 3D
 // hull scratch); learn()/finish_learning() allocate (start-up). complete() never allocates.
@@ -117,6 +126,7 @@ enum class CompletionError : std::uint8_t {
   kNotLearned,       // level 0 before finish_learning()
   kNoRobotState,     // level 5 without a usable robot state: the shadow is unknown
   kPoolOverflow,     // more pieces than the pool holds
+  kNoThresholds,     // depth levels 1..4: the frame's foreground thresholds are not known here
 };
 std::string_view to_string(CompletionError e);
 
@@ -124,13 +134,15 @@ struct CompleterCounters {
   std::uint64_t frames = 0;
   std::uint64_t safe_states = 0;  // frames answered with the safe state
   std::uint64_t malformed = 0, capacity = 0, wrong_kind = 0, shape = 0, unsupported = 0,
-                not_learned = 0, no_robot_state = 0, pool_overflow = 0;
-  std::uint64_t degraded = 0;          // valid frames with degraded set
-  std::uint64_t robot_skipped = 0;     // frames (levels 0..4) completed without B.a
-  std::uint64_t shadow_hulls = 0;      // level-4 hulls counted as robot shadow
-  std::uint64_t unknown_hulls = 0;     // level-4 detected hulls left unknown
-  std::uint64_t learned_frames = 0;    // level-0 background frames taken
-  std::uint64_t refused_learning = 0;  // learn() refusals
+                not_learned = 0, no_robot_state = 0, pool_overflow = 0, no_thresholds = 0;
+  std::uint64_t degraded = 0;             // valid frames with degraded set
+  std::uint64_t robot_skipped = 0;        // frames (levels 0..4) completed without B.a
+  std::uint64_t shadow_hulls = 0;         // level-4 hulls counted as robot shadow
+  std::uint64_t unknown_hulls = 0;        // level-4 detected hulls left unknown
+  std::uint64_t learned_frames = 0;       // level-0 background frames taken
+  std::uint64_t refused_learning = 0;     // learn() refusals
+  std::uint64_t thresholds_received = 0;  // set_thresholds() accepted
+  std::uint64_t thresholds_refused = 0;   // set_thresholds() refused
 };
 
 class CameraCompleter {
@@ -182,6 +194,16 @@ class CameraCompleter {
                                                    std::uint64_t capture_ns,
                                                    const pipeline::RobotJoints* robot);
 
+  // Depth cameras' foreground thresholds (PROTOCOL.md 5.9; see the file comment): a type-6
+  // payload of this camera. Builds the blind layer (no heap, about 1.4 ms). false (counted,
+  // thresholds_error(); the kept thresholds stay) for a bad payload, a colour camera or a wrong
+  // size. forget_thresholds(): the sender restarted (a new session): none kept.
+  // thresholds_generation(): of the kept thresholds, 0 = none.
+  bool set_thresholds(std::span<const std::byte> payload);
+  void forget_thresholds();
+  std::uint8_t thresholds_generation() const { return thresholds_generation_; }
+  CompletionError thresholds_error() const { return thresholds_error_; }
+
   const fusion::CameraOccupancy& occupancy() const { return occupancy_; }
   CompletionError last_error() const { return error_; }
   const CompleterCounters& counters() const { return counters_; }
@@ -205,6 +227,8 @@ class CameraCompleter {
                                         bool degraded);
   // The frame names this camera's kind; else e = kWrongCameraKind.
   bool check_frame(const wire::FrameInfo& f, CompletionError& e) const;
+  // Levels 1..4: a depth frame names the kept thresholds' generation (else kNoThresholds).
+  bool thresholds_known(const wire::FrameInfo& f) const;
   // Levels 2, 3: objects_/pixels_ into classes_/range_; false: a pixel outside the image.
   // amplitude: sample_amplitude_ holds each pixel's amplitude (into amplitude_).
   bool rebuild_segmentation(std::size_t objects, bool amplitude);
@@ -234,6 +258,9 @@ class CameraCompleter {
   // and the decoded per-pixel amplitudes of a level-2/3 payload.
   std::vector<float> amplitude_, sample_amplitude_;
   bool learned_amplitude_ = false;  // the level-0 training frames carry amplitude
+  std::vector<float> thresholds_;   // depth: the last accepted type-6 payload's thresholds
+  std::uint8_t thresholds_generation_ = 0;
+  CompletionError thresholds_error_ = CompletionError::kOk;
   std::vector<wire::ObjectEntry> objects_;
   std::vector<wire::PixelSample> pixels_;
   std::vector<wire::Point3f> points_;

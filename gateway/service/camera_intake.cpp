@@ -8,6 +8,7 @@
 #include "shared/pipeline/level_payload.hpp"
 #include "shared/wire/bytes.hpp"
 #include "shared/wire/fragment.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 
 namespace vigil::gateway {
 
@@ -15,7 +16,8 @@ struct CameraIntake::Camera {
   std::vector<std::byte> message;
   std::vector<std::uint64_t> bits;
   std::unique_ptr<wire::Endpoint> endpoint;
-  std::vector<std::byte> frame;  // copy of the newest frame payload
+  std::vector<std::byte> frame;       // copy of the newest frame payload
+  std::vector<std::byte> thresholds;  // depth: copy of the newest thresholds payload
 };
 
 namespace {
@@ -59,10 +61,16 @@ CameraIntake::CameraIntake(const GatewayConfig& config, std::uint32_t session,
     const std::size_t stride = wire::fragment_stride(gc.max_datagram);
     c->bits.resize((c->message.size() / stride + 1 + 63) / 64);
     c->frame.resize(payload);
+    const bool depth = m.type == cam::SensorType::kPmd;
+    if (depth) {
+      c->thresholds.resize(wire::thresholds_size(static_cast<std::uint16_t>(m.intrinsics.width),
+                                                 static_cast<std::uint16_t>(m.intrinsics.height)));
+    }
     wire::EndpointConfig ec;
     ec.own_id = config.node_id;
     ec.expected_source = gc.file.node_id;
-    ec.allowed_types = kFrameTypes | wire::type_bit(wire::PayloadType::kCameraStatus);
+    ec.allowed_types = kFrameTypes | wire::type_bit(wire::PayloadType::kCameraStatus) |
+                       (depth ? wire::type_bit(wire::PayloadType::kForegroundThresholds) : 0);
     ec.max_datagram = gc.max_datagram;
     ec.max_send_age_ns = max_send_age_ns;
     ec.max_clock_ahead_ns = max_send_age_ns;
@@ -133,6 +141,17 @@ std::size_t CameraIntake::poll(std::uint64_t now_ns, std::size_t max_datagrams) 
       }
       continue;
     }
+    if (rx.header.type == wire::PayloadType::kForegroundThresholds) {
+      // The receiver's limits bound it by the camera's image size (a smaller one reaches the
+      // completer, which refuses it by name).
+      if (rx.payload.size() > c.thresholds.size()) continue;
+      std::memcpy(c.thresholds.data(), rx.payload.data(), rx.payload.size());
+      s.thresholds.session = rx.header.session;
+      s.thresholds.payload = std::span<const std::byte>(c.thresholds.data(), rx.payload.size());
+      ++s.thresholds.number;
+      s.has_thresholds = true;
+      continue;
+    }
     if (!is_frame(rx.header.type) || rx.payload.size() > c.frame.size()) continue;
     std::memcpy(c.frame.data(), rx.payload.data(), rx.payload.size());
     s.frame.header = rx.header;
@@ -152,6 +171,13 @@ const CameraFrame* CameraIntake::take_frame(std::size_t camera) {
   if (!s.has_frame || s.consumed == s.frame.number) return nullptr;
   s.consumed = s.frame.number;
   return &s.frame;
+}
+
+const CameraThresholds* CameraIntake::take_thresholds(std::size_t camera) {
+  CameraLinkState& s = states_[camera];
+  if (!s.has_thresholds || s.thresholds_consumed == s.thresholds.number) return nullptr;
+  s.thresholds_consumed = s.thresholds.number;
+  return &s.thresholds;
 }
 
 const wire::LinkStats& CameraIntake::stats(std::size_t camera) const {

@@ -35,6 +35,13 @@ struct CameraFrame {
   std::uint64_t number = 0;            // frames accepted so far (1 = the first)
 };
 
+// The newest accepted foreground thresholds of a depth camera (type 6, PROTOCOL.md 5.9).
+struct CameraThresholds {
+  std::uint32_t session = 0;           // the sender session of their message
+  std::span<const std::byte> payload;  // into the intake's per-camera buffer
+  std::uint64_t number = 0;            // thresholds messages accepted so far
+};
+
 struct CameraLinkState {
   std::uint16_t node_id = 0;
   bool has_peer = false;
@@ -42,6 +49,9 @@ struct CameraLinkState {
   bool has_frame = false;
   CameraFrame frame;
   std::uint64_t consumed = 0;  // frame.number the cycle last took
+  bool has_thresholds = false;
+  CameraThresholds thresholds;
+  std::uint64_t thresholds_consumed = 0;
   bool has_status = false;
   wire::CameraStatus status{};
   std::uint64_t status_ns = 0;
@@ -67,6 +77,8 @@ class CameraIntake {
   const CameraLinkState& state(std::size_t camera) const { return states_[camera]; }
   // The frame the cycle has not taken yet, or null. Marks it taken.
   const CameraFrame* take_frame(std::size_t camera);
+  // Thresholds the cycle has not taken yet (depth cameras), or null. Marks them taken.
+  const CameraThresholds* take_thresholds(std::size_t camera);
   const wire::LinkStats& stats(std::size_t camera) const;
   std::uint64_t unknown_source_datagrams() const { return unknown_; }
   const hal::UdpPort& port() const { return *port_; }

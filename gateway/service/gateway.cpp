@@ -78,6 +78,7 @@ Gateway::Gateway(const GatewayConfig& config, hal::CanTransport& controller, hal
     status_.push_back(st);
   }
   occupancies_.resize(config.cameras.size());
+  thresholds_session_.assign(config.cameras.size(), 0);
   distances_.resize(config.cameras.size());
   config_acked_.assign(config.cameras.size(), 0);
   fusion::FusionConfig fc;
@@ -161,10 +162,18 @@ void Gateway::complete_cameras(std::uint64_t now) {
     CameraCycleStatus& st = status_[i];
     const CameraLinkState& ls = intake_->state(i);
     st.fresh = false;
+    completion::CameraCompleter& c = *completers_[i];
+    // A depth camera's foreground thresholds (PROTOCOL.md 5.9), before the frame that names them.
+    if (const CameraThresholds* t = intake_->take_thresholds(i)) {
+      if (c.set_thresholds(t->payload)) thresholds_session_[i] = t->session;
+    }
     if (const CameraFrame* f = intake_->take_frame(i)) {
       const std::uint64_t capture = f->header.capture_ns;
       const pipeline::RobotJoints* robot = joints_.nearest(capture);
-      completion::CameraCompleter& c = *completers_[i];
+      // Thresholds of an earlier session of the camera (it restarted) are not this session's.
+      if (c.thresholds_generation() != 0 && f->header.session != thresholds_session_[i]) {
+        c.forget_thresholds();
+      }
       // Commissioning (gateway_config.hpp): the first raw frames of an empty cell.
       if (f->header.type == wire::PayloadType::kRawImage &&
           config_.cameras[i].learn_background_at_start && !c.background_learned()) {

@@ -121,6 +121,7 @@ class Gateway {
   std::vector<std::unique_ptr<completion::CameraCompleter>> completers_;
   std::vector<CameraCycleStatus> status_;
   std::vector<fusion::CameraOccupancy> occupancies_;
+  std::vector<std::uint32_t> thresholds_session_;  // per camera: session of the kept thresholds
   std::vector<fusion::CameraDistance> distances_;
   std::vector<std::uint32_t> config_acked_;  // config id each camera reported in effect
   std::unique_ptr<fusion::Fusion> fusion_;

@@ -22,6 +22,7 @@
 #include "shared/pipeline/image.hpp"
 #include "shared/pipeline/level_payload.hpp"
 #include "shared/pipeline/safety_distance.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
 
 namespace vigil::paper {
@@ -159,6 +160,7 @@ struct PaperRig::Impl {
         c.pipe->learn(c.sim.bayer_frame());
     }
     c.pipe->finish_learning();
+    if (c.sim.depth()) deliver_thresholds(c);
     if (options.level != 0) return;
     std::vector<std::byte> payload(c.payload_capacity);
     for (int k = 0; !c.completer->learning_done(); ++k) {
@@ -173,6 +175,20 @@ struct PaperRig::Impl {
         throw std::runtime_error(c.id + ": gateway background learning refused a frame");
     }
     c.completer->finish_learning();
+  }
+
+  // A depth camera's foreground thresholds (PROTOCOL.md 5.9), which it sends before its level
+  // 1..4 frames and once a second: handed over at start-up here, outside the timed transfer
+  // (amortised, about 77 kB per second per PMD camera).
+  static void deliver_thresholds(Camera& c) {
+    const auto w = static_cast<std::uint16_t>(c.sim.width());
+    const auto h = static_cast<std::uint16_t>(c.sim.height());
+    std::vector<std::byte> buf(wire::thresholds_size(w, h));
+    const auto enc = wire::encode_thresholds({c.pipe->thresholds_generation(), w, h},
+                                             c.pipe->foreground_thresholds(), buf);
+    const std::span<const std::byte> p(buf.data(), enc.value);
+    if (!enc.ok() || !c.completer->set_thresholds(p) || !c.silhouette_completer->set_thresholds(p))
+      throw std::runtime_error(c.id + ": the gateway refused the camera's thresholds");
   }
 
   static wire::Result<pipeline::EncodedPayload> encode(Camera& c, const pipeline::FrameResult& r,

@@ -191,6 +191,18 @@ void run_cycle(const std::string& camera_id, bool small_colour, int frames_per_l
   EXPECT_EQ(gateway.faults, 0u);
   EXPECT_GT(gateway.by_type[static_cast<std::size_t>(wire::PayloadType::kCameraStatus)],
             static_cast<std::uint64_t>(6 * frames_per_level) - 1);
+  // Foreground thresholds (PROTOCOL.md 5.9): a depth camera sends them on entering level 1, then
+  // at least once a second (a frame every 0.1 s here) while at levels 1..4; never at 0 or 5.
+  const std::uint64_t thresholds =
+      gateway.by_type[static_cast<std::size_t>(wire::PayloadType::kForegroundThresholds)];
+  EXPECT_EQ(thresholds, cycle.counters().thresholds_sent);
+  if (model.type == cam::SensorType::kPmd) {
+    const auto periodic = static_cast<std::uint64_t>(4 * frames_per_level / 10);
+    EXPECT_GE(thresholds, periodic);
+    EXPECT_LE(thresholds, periodic + 4);
+  } else {
+    EXPECT_EQ(thresholds, 0u);
+  }
   for (int level = 0; level <= 5; ++level) {
     EXPECT_EQ(cycle.counters().level_frames[level],
               static_cast<std::uint64_t>(frames_per_level + (level == 0 ? 5 : 0)));

@@ -21,6 +21,7 @@
 #include "shared/pipeline/camera_pipeline.hpp"
 #include "shared/pipeline/cone_hull.hpp"
 #include "shared/pipeline/level_payload.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 #include "tests/shared/pipeline/sim_frames.hpp"
 
 namespace vigil::completion::test {
@@ -44,6 +45,18 @@ inline CompleterCapacity completer_capacity(bool depth) {
   c.pipeline = pipeline_capacity(depth);
   c.max_hull_vertices = static_cast<std::uint32_t>(pipeline::cone_vertex_capacity(64));
   return c;
+}
+
+// A type-6 payload of the pipeline's own foreground thresholds (depth, after learning).
+inline std::vector<std::byte> thresholds_payload(const pipeline::CameraPipeline& pipe) {
+  const auto w = static_cast<std::uint16_t>(pipe.camera().intrinsics.width);
+  const auto h = static_cast<std::uint16_t>(pipe.camera().intrinsics.height);
+  std::vector<std::byte> buf(wire::thresholds_size(w, h));
+  const auto enc = wire::encode_thresholds({pipe.thresholds_generation(), w, h},
+                                           pipe.foreground_thresholds(), buf);
+  if (!enc.ok()) throw std::runtime_error("thresholds encoding failed");
+  buf.resize(enc.value);
+  return buf;
 }
 
 struct Rig {
@@ -73,6 +86,15 @@ struct Rig {
         pipe->learn(cam.bayer_frame());
     }
     pipe->finish_learning();
+    if (cam.depth()) deliver_thresholds();
+  }
+
+  // Depth: the camera's foreground thresholds over the wire to the completer (PROTOCOL.md 5.9),
+  // as the camera sends them before its level 1..4 frames.
+  void deliver_thresholds() { deliver_thresholds(*completer); }
+  void deliver_thresholds(CameraCompleter& c) const {
+    const std::vector<std::byte> p = thresholds_payload(*pipe);
+    if (!c.set_thresholds(p)) throw std::runtime_error("thresholds refused");
   }
 
   void render_empty(int k) {

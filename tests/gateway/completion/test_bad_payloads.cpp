@@ -25,6 +25,20 @@ void expect_safe(const CameraCompleter& c, const fusion::CameraOccupancy& occ, c
     EXPECT_TRUE(occ.pieces[0].hull->contains(corner, 1e-9));
 }
 
+// Hand-made depth frames name thresholds generation 1 (PROTOCOL.md 5.1)...
+const wire::FrameInfo kGen1{.thresholds = 1};
+
+// ... which the completer keeps: every pixel's threshold 6.5 m (beyond the cell: no blind layer
+// to speak of, so the frames' own content decides).
+void give_thresholds(CameraCompleter& c, const cam::CameraModel& m) {
+  const auto w = static_cast<std::uint16_t>(m.intrinsics.width);
+  const auto h = static_cast<std::uint16_t>(m.intrinsics.height);
+  const std::vector<float> t(std::size_t{w} * h, 6.5f);
+  std::vector<std::byte> p(wire::thresholds_size(w, h));
+  ASSERT_TRUE(wire::encode_thresholds({1, w, h}, t, p).ok());
+  ASSERT_TRUE(c.set_thresholds(p));
+}
+
 struct Small {
   Small()
       : world(sim::load_scenario(pipeline::test::demo_scenario())),
@@ -45,6 +59,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
   const int w = pmd.intrinsics.width, h = pmd.intrinsics.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   pipeline::RobotJoints none;
+  give_thresholds(c, pmd);
 
   // Segmentation of a colour camera to a depth completer.
   {
@@ -63,7 +78,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
     const std::size_t m = std::size_t{hw} * hh;
     std::vector<std::uint8_t> fg(m, 0), valid(m, 1);
     std::vector<float> range(m, 2.0f);
-    wire::SegmentationInfo info{{}, hw, hh};
+    wire::SegmentationInfo info{kGen1, hw, hh};
     std::vector<std::byte> out(wire::segmentation_size(wire::CameraKind::kDepth, hw, hh));
     ASSERT_TRUE(wire::encode_segmentation(info, fg, range, valid, out).ok());
     expect_safe(c, c.complete(wire::PayloadType::kSegmentationImage, out, 1, &none), s.volume,
@@ -74,7 +89,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
     std::vector<wire::ObjectEntry> e = {{1, wire::ObjectKind::kDetected, 0}};
     std::vector<wire::PixelSample> px = {{static_cast<std::uint16_t>(w + 5), 3, 2.0f}};
     std::vector<std::byte> out(wire::object_pixels_size(wire::CameraKind::kDepth, 1, 1));
-    const auto r = wire::encode_object_pixels({}, static_cast<std::uint16_t>(w + 10),
+    const auto r = wire::encode_object_pixels(kGen1, static_cast<std::uint16_t>(w + 10),
                                               static_cast<std::uint16_t>(h), e, px, out);
     ASSERT_TRUE(r.ok());
     const fusion::CameraOccupancy& occ =
@@ -94,7 +109,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
     for (std::uint16_t i = 0; i < 5; ++i)
       px.push_back({static_cast<std::uint16_t>(10 * i), 5, 2.0f});
     std::vector<std::byte> out(wire::object_pixels_size(wire::CameraKind::kDepth, 5, 5));
-    ASSERT_TRUE(wire::encode_object_pixels({}, static_cast<std::uint16_t>(w),
+    ASSERT_TRUE(wire::encode_object_pixels(kGen1, static_cast<std::uint16_t>(w),
                                            static_cast<std::uint16_t>(h), e, px, out)
                     .ok());
     expect_safe(small, small.complete(wire::PayloadType::kObjectPixels, out, 1, &none), s.volume,
@@ -104,7 +119,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
     std::vector<wire::ObjectEntry> he = {{200, wire::ObjectKind::kDetected, 0}};
     std::vector<wire::Point3f> pts(200, {0.1f, 0.2f, 1.0f});
     std::vector<std::byte> hout(wire::object_points_size(1, 200));
-    ASSERT_TRUE(wire::encode_hull_vertices({}, he, pts, hout).ok());
+    ASSERT_TRUE(wire::encode_hull_vertices(kGen1, he, pts, hout).ok());
     expect_safe(small, small.complete(wire::PayloadType::kHullVertices, hout, 1, &none), s.volume,
                 CompletionError::kCapacity);
   }
@@ -113,7 +128,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
     std::vector<wire::ObjectEntry> e = {{3, wire::ObjectKind::kDetected, 0}};
     std::vector<wire::Point3f> pts(3, {0.0f, 0.0f, 1.0f});
     std::vector<std::byte> out(wire::object_points_size(1, 3));
-    ASSERT_TRUE(wire::encode_object_points({}, e, pts, out).ok());
+    ASSERT_TRUE(wire::encode_object_points(kGen1, e, pts, out).ok());
     expect_safe(c, c.complete(wire::PayloadType::kObjectPoints, out, 1, &none), s.volume,
                 CompletionError::kShapeMismatch);
     // Points behind the camera do not project into the image.
@@ -124,7 +139,7 @@ TEST(CompletionBadInput, WrongKindShapeCapacityGarbage) {
                                    static_cast<float>(behind.z())});
     e[0].count = 2;
     std::vector<std::byte> out2(wire::object_points_size(1, 2));
-    ASSERT_TRUE(wire::encode_object_points({}, e, bp, out2).ok());
+    ASSERT_TRUE(wire::encode_object_points(kGen1, e, bp, out2).ok());
     expect_safe(c, c.complete(wire::PayloadType::kObjectPoints, out2, 1, &none), s.volume,
                 CompletionError::kShapeMismatch);
   }
@@ -188,6 +203,7 @@ TEST(CompletionBadInput, DegradedSegmentationIsAllUnseen) {
   const cam::CameraModel& pmd = s.world.cameras()[0];
   CameraCompleter c(7, pmd, s.world.robot_model(), s.volume, completer_capacity(true),
                     CompleterSettings{});
+  give_thresholds(c, pmd);
   const auto w = static_cast<std::uint16_t>(pmd.intrinsics.width);
   const auto h = static_cast<std::uint16_t>(pmd.intrinsics.height);
   const std::size_t n = std::size_t{w} * h;
@@ -196,7 +212,7 @@ TEST(CompletionBadInput, DegradedSegmentationIsAllUnseen) {
   const Vec3 f = pmd.focal_point();
   const Vec3 probe = f + 2.0 * (Vec3(0, 0, 0.8) - f).normalized();  // on the optical axis
   for (const bool degraded : {false, true}) {
-    wire::SegmentationInfo info{{}, w, h};
+    wire::SegmentationInfo info{kGen1, w, h};
     if (degraded) info.frame.flags = wire::frame_flag::kDegraded;
     std::vector<std::byte> out(wire::segmentation_size(wire::CameraKind::kDepth, w, h));
     ASSERT_TRUE(wire::encode_segmentation(info, fg, range, valid, out).ok());

@@ -72,6 +72,7 @@ LevelStats run_level(int level) {
                          rig.world.scenario().monitored_volume, completer_capacity(true),
                          CompleterSettings{});
   std::vector<std::byte> plain(rig.payload.size());
+  rig.deliver_thresholds(before);
   if (level == 0) {
     rig.set_level(0);
     for (int k = 0; !rig.completer->learning_done(); ++k) {

@@ -71,6 +71,7 @@ std::vector<fusion::PieceKind> complete_level4(Rig& rig, const std::vector<HandO
   }
   wire::FrameInfo f;
   f.camera = kind_of(rig);
+  if (rig.cam.depth()) f.thresholds = rig.pipe->thresholds_generation();
   std::vector<std::byte> out(wire::object_points_size(entries.size(), points.size()));
   const auto enc = wire::encode_hull_vertices(f, entries, points, out);
   EXPECT_TRUE(enc.ok());

@@ -1,7 +1,8 @@
 // The gateway's camera intake on loopback: frames of a camera sent by the firmware's sender
 // (the camera side of the wire) arrive whole; the camera is pinned to its address; a live
 // camera's id from another address is a masquerade; an unknown id is counted; corrupted
-// datagrams are rejected and counted; replies reach the camera.
+// datagrams are rejected and counted; replies reach the camera; a depth camera's thresholds are
+// kept apart from its frames, a colour camera's are an insertion.
 #include "gateway/service/camera_intake.hpp"
 
 #include <poll.h>
@@ -13,6 +14,7 @@
 #include "firmware/camera_app/frame_sender.hpp"
 #include "hal/udp/udp_link.hpp"
 #include "shared/wire/payload_status.hpp"
+#include "shared/wire/payload_thresholds.hpp"
 
 namespace vigil::gateway {
 namespace {
@@ -42,6 +44,13 @@ struct Camera {
     const auto n = wire::encode_minimum_distance(m, sender.payload_area());
     ASSERT_TRUE(n.ok());
     ASSERT_TRUE(sender.send(*link, wire::PayloadType::kMinimumDistance, n.value, now, now));
+  }
+  // A depth camera's foreground thresholds (type 6), every pixel's threshold t.
+  bool send_thresholds(std::uint8_t generation, float t, std::uint64_t now) {
+    const std::vector<float> th(160 * 120, t);
+    const auto n = wire::encode_thresholds({generation, 160, 120}, th, sender.payload_area());
+    return n.ok() &&
+           sender.send(*link, wire::PayloadType::kForegroundThresholds, n.value, now, now);
   }
 };
 
@@ -87,6 +96,42 @@ TEST(CameraIntake, FramesArriveAndTheCameraIsPinned) {
   std::vector<std::byte> buf(2000);
   EXPECT_EQ(cam.link->receive(buf).status, hal::LinkStatus::kOk);
   EXPECT_FALSE(in.send_time_reference(1, t, 5000));  // camera 2 never spoke: no address
+}
+
+TEST(CameraIntake, DepthThresholdsAreKeptApartFromFrames) {
+  GatewayConfig g = load_gateway_config(kDir + "/gateway.yaml");
+  ASSERT_EQ(g.cameras[0].file.model.type, cam::SensorType::kPmd);
+  ASSERT_EQ(g.cameras[1].file.model.type, cam::SensorType::kColour);
+  CameraIntake in(g, 77, 0, 1'000'000'000);
+  Camera pmd(in.local_port(), g.cameras[0].file.node_id, 5);
+  EXPECT_EQ(in.take_thresholds(0), nullptr);
+  ASSERT_TRUE(pmd.send_thresholds(3, 2.5f, 1000));
+  pmd.send_distance(1.5f, 1100);
+  for (int i = 0; i < 100 && !(in.state(0).has_frame && in.state(0).has_thresholds); ++i)
+    drain(in, 2000);
+  const CameraThresholds* t = in.take_thresholds(0);
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->session, 5u);
+  wire::ThresholdsInfo info;
+  std::vector<float> back(160 * 120);
+  wire::Limits lim;
+  lim.max_width = 160;
+  lim.max_height = 120;
+  ASSERT_EQ(wire::decode_thresholds(t->payload, lim, info, back), wire::Error::kOk);
+  EXPECT_EQ(info.generation, 3);
+  EXPECT_EQ(back[777], 2.5f);
+  EXPECT_EQ(in.take_thresholds(0), nullptr);  // taken once
+  const CameraFrame* f = in.take_frame(0);    // the frame is its own
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->header.type, wire::PayloadType::kMinimumDistance);
+
+  // A colour camera sends no thresholds: the type is not allowed on its endpoint.
+  Camera colour(in.local_port(), g.cameras[1].file.node_id, 6);
+  ASSERT_TRUE(colour.send_thresholds(1, 2.0f, 3000));
+  for (int i = 0; i < 100 && in.stats(1).insertions == 0; ++i)
+    drain(in, 4000);
+  EXPECT_GE(in.stats(1).insertions, 1u);
+  EXPECT_EQ(in.take_thresholds(1), nullptr);
 }
 
 TEST(CameraIntake, CorruptedDatagramsAreRejectedAndCounted) {
