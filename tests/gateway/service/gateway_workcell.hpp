@@ -45,6 +45,8 @@ struct SimCamera {
   std::unique_ptr<pipeline::CameraPipeline> pipeline;
   std::unique_ptr<hal::UdpLink> link;
   std::unique_ptr<firmware::CameraCycle> cycle;
+  firmware::CycleConfig config;
+  pipeline::PipelineCapacity capacity;
 };
 
 class GatewayWorkcell {
@@ -134,6 +136,19 @@ class GatewayWorkcell {
     return (static_cast<double>(t_ns) - static_cast<double>(kStartNs)) * 1e-9;
   }
   std::uint64_t now() const { return clock_.now_ns(); }
+  // Camera i's link to the gateway (to wrap it).
+  hal::DatagramLink& camera_link(std::size_t i) { return *cameras_[i].link; }
+  // Camera i's firmware restarts: a new cycle with a new session (its background stays learned),
+  // sending through `via` (null: its own link).
+  void restart_camera(std::size_t i, hal::DatagramLink* via) {
+    SimCamera& c = cameras_[i];
+    firmware::CycleConfig cc = c.config;
+    cc.session += 1000;
+    c.config = cc;
+    c.cycle.reset();
+    c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, via ? *via : *c.link, clock_,
+                                                      *c.pipeline, c.capacity, cc, nullptr, 4096);
+  }
   const sim::Scenario& scenario() const { return world_.scenario(); }
   Gateway& gateway() { return *gateway_; }
   std::size_t speed_limits_received() const { return limits_; }
@@ -189,6 +204,8 @@ class GatewayWorkcell {
     cc.robot_dof = world_.robot_model().dof;
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, *c.link, clock_, *c.pipeline,
                                                       gc.capacity, cc, nullptr, 4096);
+    c.config = cc;
+    c.capacity = gc.capacity;
     cameras_.push_back(std::move(c));
   }
 
