@@ -126,14 +126,7 @@ struct Rig {
 
   // Moves the world to frame k and renders it (t = k / fps).
   void render(std::uint64_t k) {
-    const double t = static_cast<double>(k) / cam.fps();
-    world.set_time(t);
-    cam.render(world.scene(), world.scenario().seed, k, t);
-    joints.sequence = static_cast<std::uint32_t>(k);
-    joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
-    joints.dof = world.robot_model().dof;
-    const auto q = world.joint_state();
-    std::copy(q.begin(), q.end(), joints.q.begin());
+    (void)pipeline::test::render_frame(world, cam, world.scenario().seed, k, joints);
   }
 
   const pipeline::FrameResult& process_current(std::uint64_t k) {

@@ -15,6 +15,7 @@
 #include "hal/sim/rng.hpp"
 #include "hal/sim/scenario.hpp"
 #include "hal/sim/world.hpp"
+#include "shared/pipeline/camera_pipeline.hpp"
 #include "shared/pipeline/colour_background.hpp"
 #include "shared/pipeline/depth_background.hpp"
 #include "shared/pipeline/image.hpp"
@@ -109,6 +110,33 @@ class SimCamera {
   std::vector<std::uint8_t> valid_, raw_;
   std::vector<std::uint16_t> truth_;
 };
+
+// Frame k of the scenario (t = k / fps): the world at its time, the camera's image rendered, and
+// the true robot state of that time in `joints`. Returns the frame's meta (captured at t).
+inline FrameMeta render_frame(sim::World& world, SimCamera& cam, std::uint64_t seed,
+                              std::uint64_t k, RobotJoints& joints) {
+  const double t = static_cast<double>(k) / cam.fps();
+  world.set_time(t);
+  cam.render(world.scene(), seed, k, t);
+  joints.sequence = static_cast<std::uint32_t>(k);
+  joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
+  joints.dof = world.robot_model().dof;
+  const auto q = world.joint_state();
+  std::copy(q.begin(), q.end(), joints.q.begin());
+  FrameMeta meta;
+  meta.frame_number = static_cast<std::uint32_t>(k);
+  meta.capture_ns = joints.measured_ns;
+  return meta;
+}
+
+// render_frame(), then the camera's pipeline on it with the true robot state.
+inline const FrameResult& render_and_process(sim::World& world, SimCamera& cam,
+                                             CameraPipeline& pipe, std::uint64_t seed,
+                                             std::uint64_t k, RobotJoints& joints) {
+  const FrameMeta meta = render_frame(world, cam, seed, k, joints);
+  return cam.depth() ? pipe.process(cam.depth_frame(), meta, &joints)
+                     : pipe.process(cam.bayer_frame(), meta, &joints);
+}
 
 // Training frames are drawn from a seed stream the run never uses.
 inline constexpr std::uint64_t kTrainingFrameBase = 1u << 30;

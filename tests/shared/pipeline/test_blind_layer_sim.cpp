@@ -24,24 +24,6 @@
 namespace vigil::pipeline {
 namespace {
 
-// Frame k of the scenario: the world at its time, rendered, processed with the true robot state
-// (left in `joints`).
-const FrameResult& render_and_process(sim::World& world, test::SimCamera& cam, CameraPipeline& pipe,
-                                      std::uint64_t seed, std::uint64_t k, RobotJoints& joints) {
-  const double t = static_cast<double>(k) / cam.fps();
-  world.set_time(t);
-  cam.render(world.scene(), seed, k, t);
-  joints.sequence = static_cast<std::uint32_t>(k);
-  joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
-  joints.dof = world.robot_model().dof;
-  const auto q = world.joint_state();
-  std::copy(q.begin(), q.end(), joints.q.begin());
-  FrameMeta meta;
-  meta.frame_number = static_cast<std::uint32_t>(k);
-  meta.capture_ns = joints.measured_ns;
-  return pipe.process(cam.depth_frame(), meta, &joints);
-}
-
 TEST(BlindLayerSim, FlatBoxInPmd1BlindLayerIsOccupiedAndDistanceStaysBelowTruth) {
   sim::World world(sim::load_scenario(std::filesystem::path(VIGIL_SOURCE_DIR) /
                                       "tests/shared/pipeline/scenarios/blind_box.yaml"));
@@ -79,7 +61,7 @@ TEST(BlindLayerSim, FlatBoxInPmd1BlindLayerIsOccupiedAndDistanceStaysBelowTruth)
   long box_pixels = 0, box_fg = 0;
   double worst_ratio = 0.0, before_ratio = 0.0;
   for (std::uint64_t k = 0; k < 200; k += 10) {
-    const FrameResult& r = render_and_process(world, cam, pipe, sc.seed, k, joints);
+    const FrameResult& r = test::render_and_process(world, cam, pipe, sc.seed, k, joints);
     ASSERT_TRUE(r.ok);
     const Occupancy& occ = pipe.occupancy();
     ASSERT_TRUE(occ.ok);
@@ -160,7 +142,7 @@ TEST(BlindLayerSim, DemoPriceOfTheBlindLayer) {
     double sum_before = 0, sum_after = 0, max_z = 0;
     int frames = 0, blind_closest = 0;
     for (std::uint64_t k = 0; k < 200; k += 10) {
-      const FrameResult& r = render_and_process(world, cam, pipe, sc.seed, k, joints);
+      const FrameResult& r = test::render_and_process(world, cam, pipe, sc.seed, k, joints);
       ASSERT_TRUE(r.ok);
       const Occupancy& occ = pipe.occupancy();
       ASSERT_TRUE(occ.ok);

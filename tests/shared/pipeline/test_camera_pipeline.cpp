@@ -54,19 +54,7 @@ struct Rig {
 
   // Renders frame k at t = k / fps and processes it with the true robot state.
   const FrameResult& step(std::uint64_t k) {
-    const double t = static_cast<double>(k) / cam.fps();
-    world.set_time(t);
-    cam.render(world.scene(), world.scenario().seed, k, t);
-    joints.sequence = static_cast<std::uint32_t>(k);
-    joints.measured_ns = static_cast<std::uint64_t>(t * 1e9);
-    joints.dof = world.robot_model().dof;
-    const auto q = world.joint_state();
-    std::copy(q.begin(), q.end(), joints.q.begin());
-    FrameMeta meta;
-    meta.frame_number = static_cast<std::uint32_t>(k);
-    meta.capture_ns = joints.measured_ns;
-    return cam.depth() ? pipe->process(cam.depth_frame(), meta, &joints)
-                       : pipe->process(cam.bayer_frame(), meta, &joints);
+    return render_and_process(world, cam, *pipe, world.scenario().seed, k, joints);
   }
 
   sim::World world;
