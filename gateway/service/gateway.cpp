@@ -2,6 +2,7 @@
 #include "gateway/service/gateway.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,12 @@ constexpr std::uint64_t kSecond = 1'000'000'000;
 
 std::uint64_t seconds_to_ns(double s) {
   return static_cast<std::uint64_t>(std::llround(s * 1e9));
+}
+
+std::uint64_t steady_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count());
 }
 
 // The delay bound of the camera black channel (PROTOCOL.md 6): a message sealed longer ago, or
@@ -216,9 +223,12 @@ const CycleReport& Gateway::cycle() {
   CycleReport& r = report_;
   r = CycleReport{};
   r.cycle = ++cycle_count_;
-  std::uint64_t t = now;
+  // Processing times come from the steady clock, not clock_: under the HIL runner's lockstep
+  // clock simulated time stands still during a cycle, and the report's step times would read 0.
+  const std::uint64_t cycle_start = steady_ns();
+  std::uint64_t t = cycle_start;
   auto step = [&](CycleStep s) {
-    const std::uint64_t n = clock_.now_ns();
+    const std::uint64_t n = steady_ns();
     r.step_ns[static_cast<std::size_t>(s)] = n - t;
     t = n;
   };
@@ -330,7 +340,7 @@ const CycleReport& Gateway::cycle() {
   r.controller_ok = controller_seen_ && !timeouts.joint_state;
   r.controller = controller_status_;
   r.cameras = status_;
-  r.cycle_ns = r.t_ns - now;
+  r.cycle_ns = t - cycle_start;
   last_cycle_end_ns_ = r.t_ns;
   return r;
 }
