@@ -8,6 +8,8 @@ with a configuration message. Exits 0 when the camera:
   - sends only well-formed, CRC-correct messages from its node id,
   - reports the start level, then the new level with our configuration id in its status,
   - sends messages of the new level's payload type after the change,
+  - (depth camera) sends its foreground thresholds (type 6, PROTOCOL.md 5.9) before its first
+    level 1..4 frame, every level 1..4 frame names their generation, and none come at level 5,
   - accepts our robot states (its status echoes our last state sequence),
   - exits 0 and says the gateway was answering.
 usage: gateway_peer.py VIGIL_CAM BOARD SCENARIO CAMERA_ID NODE_ID START_LEVEL NEW_LEVEL"""
@@ -48,6 +50,7 @@ def main():
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     problems, partial = [], {}
     statuses, level_types, events = [], [], []
+    thresholds_generation = None
     peer, seq, last_robot_seq = None, 0, 0
     config_sent_at, last_state = None, 0.0
     deadline = time.monotonic() + 120
@@ -115,6 +118,20 @@ def main():
         elif ptype <= 5:
             level_types.append((len(statuses), ptype))
             events.append(("level", ptype))
+            generation = payload[11] if len(payload) >= 12 else None
+            # (a lost thresholds message, possible on a loaded loopback, is not the camera's fault)
+            if 1 <= ptype <= 4 and thresholds_generation is not None and \
+                    generation != thresholds_generation:
+                problems.append(f"level-{ptype} frame names thresholds {generation}, "
+                                f"received {thresholds_generation}")
+        elif ptype == 6:
+            generation, kind, reserved, width, height = struct.unpack_from("<BBHHH", payload)
+            if kind != 0 or reserved != 0 or generation == 0:
+                problems.append(f"thresholds: kind {kind}, reserved {reserved}, gen {generation}")
+            if len(payload) != 8 + 4 * width * height:
+                problems.append(f"thresholds: {len(payload)} bytes for {width} x {height}")
+            thresholds_generation = generation
+            events.append(("thresholds", generation))
         else:
             problems.append(f"unexpected payload type {ptype}")
     try:
@@ -150,6 +167,11 @@ def main():
             after = [e[1] for e in events[firsts[0] + 1:] if e[0] == "level"]
             if not after or set(after) != {new_level}:
                 problems.append(f"payload types after the change: {sorted(set(after))}")
+            late = [e for e in events[firsts[0] + 1:] if e[0] == "thresholds"]
+            if new_level in (0, 5) and late:
+                problems.append(f"{len(late)} thresholds messages at level {new_level}")
+        if 1 <= start_level <= 4 and not any(e[0] == "thresholds" for e in events[:sent]):
+            problems.append("no thresholds while at the start level")
     if "answering" not in out:
         problems.append("vigil-cam's summary does not say the gateway answered")
     print(out)
