@@ -21,9 +21,11 @@
 // around invalid rays, is the detected pixel it was at the camera; the gateway grows the invalid
 // rays again, a superset of the camera's unseen regions). An object flagged kMerged may carry only
 // its silhouette corners (object_summary.hpp's reduction): its silhouette is filled (every pixel
-// centre inside the convex hull of its pixels; unlisted pixels get the object's smallest range
-// and never overwrite an invalid pixel), a superset of its pixels. So the gateway's pieces
-// contain the camera's own level-4/5 pieces.
+// centre inside the convex hull of its pixels; unlisted pixels get the smallest range of the
+// listed ones, which the camera sets so that the filled cone starts no later than its own
+// (object_summary.hpp, reduced_range_m; the filled pixels have amplitude kNoAmplitude, the fixed
+// margin), and never overwrite an invalid pixel), a superset of its pixels. So the gateway's
+// pieces contain the camera's own level-4/5 pieces.
 //
 // Level 3: the pixel of a point pair is its far point projected and rounded (as
 // ConeHullBuilder::build_from_points), its range |near point - focal point|; a detected pixel

@@ -47,9 +47,9 @@
 // whenever they return: A.d covers them; invalid rays are unseen regions); only those pixels
 // (segment >= D) enter the fit and the offset.
 // Sub-tiles (params.split_tiles, off by default: up to max_pieces pieces for the per-frame
-// distance instead of one per tile, and on tests/shared/pipeline/scenarios/blind_box.yaml the
-// tighter pieces no longer cover, by accident, box points behind pixels of unknown background
-// that no other hull covers either: that gap is the camera pipeline's to close first): after the
+// distance instead of one per tile; on tests/shared/pipeline/scenarios/blind_box.yaml the
+// tighter pieces leave box points behind the robot arm to the arm's shadow cone alone, which
+// principle 2 allows and the coarser pieces cover by accident): after the
 // tiles, while 4 more pieces fit in max_pieces, the tile with the largest score (sum over its
 // pixels of t_i^2 x (t_i - the near planes' range along the centre ray): about its piece's volume
 // in front of the thresholds, large at depth edges) is replaced by the pieces of its 4 half-size

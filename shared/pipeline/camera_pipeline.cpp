@@ -152,6 +152,13 @@ struct CameraPipeline::Impl {
     if (df == nullptr) return {};
     return {width, height, df->range_m};
   }
+  // A.d: the frame's amplitude when it has one per pixel (else none: the fixed sigma, as B.a),
+  // and the margin of the cone starts (cone_hull.hpp).
+  ImageView<const float> amplitude_view(const DepthFrame* df) const {
+    if (df == nullptr || df->amplitude.size() != pixel_count) return {};
+    return {width, height, df->amplitude};
+  }
+  SurfaceMargin surface_margin() const { return {.min_m = settings.surface_margin_m}; }
 
   // Records the components of one labelling as objects of `kind`.
   void collect(const LabellingResult& lr, wire::ObjectKind kind, const DepthFrame* df,
@@ -167,7 +174,9 @@ struct CameraPipeline::Impl {
       ObjectRecord& rec = records[n++];
       rec.component = &c;
       rec.kind = kind;
-      rec.summary = summarize(c, range);
+      rec.summary =
+          summarize(c, range, range.pixels.empty() ? ImageView<const float>{} : amplitude_view(df),
+                    surface_margin());
       if (kind == wire::ObjectKind::kRobot) {
         // The robot part's cone starts at the rendered robot surface.
         rec.summary.min_range_m = robot_min_range(c);
@@ -279,7 +288,7 @@ struct CameraPipeline::Impl {
   int tiles_x = 1;
   int tiles_y = 1;
   std::vector<int> band_lo, band_hi;  // per tile column and row within the band: extremes
-  std::vector<float> band_range;      // per tile column: nearest range of the piece
+  std::vector<double> band_range;     // per tile column: the piece's min pixel_start_range()
   std::vector<std::uint8_t> band_used;
   std::vector<geo::Pixel> piece_points;
   std::vector<geo::Pixel> piece_hull;
@@ -394,14 +403,43 @@ bool CameraPipeline::Impl::add_cone(std::size_t& slot, std::span<const geo::Pixe
 
 // The cones of one object, one per image tile it touches: the runs are cut at the tile
 // borders, each piece's silhouette is the hull of its row extremes (hull2d), and a depth-detected
-// piece starts at its own nearest range. Every pixel of the object is in exactly one piece, so
-// the union of the pieces' cones covers what the object's single cone covers where it matters
-// (the object's pixels), with less of the space between its parts. O(pixels of the object).
+// piece starts at its own minimum of range - margin over its pixels (cone_hull.hpp: the margin
+// follows each pixel's amplitude) and, at the tile's border, their foreground 8-neighbours in
+// the next pieces (a flying pixel there may hold its neighbour's surface). Every pixel of the
+// object is in exactly one piece, so the union of the pieces' cones covers what the object's
+// single cone covers where it matters (the object's pixels), with less of the space between its
+// parts. O(pixels of the object; 9 per tile-border pixel).
 void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame* df,
                                        std::size_t& slot, std::size_t& vertices, bool& overflow,
                                        bool& degraded) {
   const Component& c = *rec.component;
   const bool measured = depth && rec.kind == wire::ObjectKind::kDetected && df != nullptr;
+  const SurfaceMargin margin = surface_margin();
+  const double fixed_margin = margin.fixed();
+  const float* amplitude = measured ? amplitude_view(df).pixels.data() : nullptr;
+  // A pixel's start: its range minus its margin (from its amplitude, else the fixed sigma's); an
+  // unusable range gives 0: the piece's cone starts at the camera.
+  const auto start_at = [&](std::size_t i) {
+    return pixel_start_range(df->range_m[i], amplitude != nullptr
+                                                 ? static_cast<double>(margin.at(amplitude[i]))
+                                                 : fixed_margin);
+  };
+  // A pixel on its tile's border also takes the starts of its foreground 8-neighbours (pieces of
+  // the same object across the border): a pixel straddling a depth edge (a flying pixel, its
+  // range between the surfaces it mixes) may hold in its footprint the near surface its
+  // neighbour measures. Inside the tile such a neighbour is in the same piece (8-connected).
+  const auto border_start = [&](int x, int y) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int xn = x + dx, yn = y + dy;
+        if ((dx == 0 && dy == 0) || xn < 0 || yn < 0 || xn >= width || yn >= height) continue;
+        const std::size_t i = static_cast<std::size_t>(yn) * width + static_cast<std::size_t>(xn);
+        if (classes[i] == kForeground) m = std::min(m, start_at(i));
+      }
+    }
+    return m;
+  };
   const std::size_t first_slot = slot;
   const std::size_t first_vertex = vertices;
   auto emit_band = [&](int band) -> bool {
@@ -419,9 +457,7 @@ void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame
       }
       const std::size_t corners =
           geo::hull2d(std::span<geo::Pixel>(piece_points.data(), n), piece_hull);
-      const double start = measured ? cone_start_range(band_range[static_cast<std::size_t>(tx)],
-                                                       settings.surface_margin_m)
-                                    : 0.0;
+      const double start = measured ? cone_start_of(band_range[static_cast<std::size_t>(tx)]) : 0.0;
       if (!add_cone(slot, std::span<const geo::Pixel>(piece_hull.data(), corners), start, rec,
                     rec.summary.flags, vertices, overflow, degraded)) {
         return false;
@@ -451,10 +487,10 @@ void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame
       const int x1 = std::min<int>(run.x1, tx * tile + tile - 1);
       const std::size_t i = static_cast<std::size_t>(tx) * tile + row;
       auto& used = band_used[static_cast<std::size_t>(tx)];
-      float& nearest = band_range[static_cast<std::size_t>(tx)];
+      double& nearest = band_range[static_cast<std::size_t>(tx)];
       if (used == 0) {
         used = 1;
-        nearest = std::numeric_limits<float>::infinity();
+        nearest = std::numeric_limits<double>::infinity();
       }
       if (band_lo[i] > band_hi[i]) {
         band_lo[i] = x0;
@@ -464,10 +500,12 @@ void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame
         band_hi[i] = std::max(band_hi[i], x1);
       }
       if (measured) {
-        const float* rr = df->range_m.data() + static_cast<std::size_t>(run.y) * width;
+        const std::size_t base = static_cast<std::size_t>(run.y) * width;
+        const bool border_row = row == 0 || row == tile - 1;
         for (int x = x0; x <= x1; ++x) {
-          // An unusable range makes the piece's cone start at the camera (range 0).
-          nearest = (std::isfinite(rr[x]) && rr[x] > 0.0f) ? std::min(nearest, rr[x]) : 0.0f;
+          nearest = std::min(nearest, start_at(base + static_cast<std::size_t>(x)));
+          if (border_row || x == tx * tile || x == tx * tile + tile - 1)
+            nearest = std::min(nearest, border_start(x, run.y));
         }
       }
     }
@@ -478,8 +516,7 @@ void CameraPipeline::Impl::tiled_cones(const ObjectRecord& rec, const DepthFrame
     reset_band();
     slot = first_slot;
     vertices = first_vertex;
-    const double start =
-        measured ? cone_start_range(rec.summary.min_range_m, settings.surface_margin_m) : 0.0;
+    const double start = measured ? cone_start_of(rec.summary.min_start_m) : 0.0;
     add_cone(slot, c.silhouette, start, rec,
              static_cast<std::uint8_t>(rec.summary.flags | wire::object_flag::kMerged), vertices,
              overflow, degraded);

@@ -51,8 +51,8 @@ struct PipelineSettings {
   float depth_min_margin_m = 0.03f;   // A.a depth: ... and at least this much
   float colour_min_margin_dn = 6.0f;  // A.a colour: difference threshold floor
   int min_object_pixels = 1;          // A.b: smaller components are noise
-  float surface_margin_m = 0.05f;     // A.d depth: the measured surface may lie this far behind
-                                      // the truth (noise): the cone starts this much closer
+  float surface_margin_m = 0.05f;     // A.d depth: floor of the per-pixel margin by which a cone
+                                      // starts before the measured surface (cone_hull.hpp)
   float safety_margin_m = 0.0f;       // C.a: added to the robot's collision primitives
   std::uint64_t max_robot_state_age_ns = 200'000'000;  // older robot state is stale (level 5)
 };

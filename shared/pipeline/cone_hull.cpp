@@ -108,11 +108,26 @@ std::size_t footprint_sum(std::span<const geo::Pixel> c, std::span<geo::Pixel> o
 
 }  // namespace
 
+float SurfaceMargin::at(float amplitude) const {
+  const auto usable = [](float v) { return std::isfinite(v) && v >= 0.0f; };
+  if (!usable(min_m) || !usable(k_sigma) || !usable(sigma_at_unit_amplitude_m) || !usable(max_m))
+    return std::numeric_limits<float>::infinity();
+  return noise_tolerance(amplitude, k_sigma * sigma_at_unit_amplitude_m, min_m,
+                         std::max(min_m, max_m));
+}
+
+double pixel_start_range(float range_m, double margin_m) {
+  if (!(range_m > 0.0f) || !std::isfinite(range_m)) return 0.0;
+  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) return 0.0;
+  return static_cast<double>(range_m) - margin_m;
+}
+
+double cone_start_of(double min_pixel_start_m) {
+  return min_pixel_start_m > 0.0 && std::isfinite(min_pixel_start_m) ? min_pixel_start_m : 0.0;
+}
+
 double cone_start_range(float min_range_m, double surface_margin_m) {
-  if (!(min_range_m > 0.0f) || !std::isfinite(min_range_m)) return 0.0;
-  if (!(surface_margin_m >= 0.0) || !std::isfinite(surface_margin_m)) return 0.0;
-  const double s = static_cast<double>(min_range_m) - surface_margin_m;
-  return s > 0.0 ? s : 0.0;
+  return cone_start_of(pixel_start_range(min_range_m, surface_margin_m));
 }
 
 ConeHullBuilder::ConeHullBuilder(const cam::CameraModel& camera, const geo::Aabb& monitored_volume,
@@ -227,40 +242,74 @@ bool ConeHullBuilder::silhouette_from_rows(int y0, int y1, std::size_t& count, b
 }
 
 ConeResult ConeHullBuilder::build_from_pixels(std::span<const wire::PixelSample> pixels,
+                                              std::span<const float> amplitude, bool measured,
+                                              const SurfaceMargin& margin, geo::Polytope& out) {
+  return pixels_cone(pixels, amplitude, measured, margin, margin.fixed(), out);
+}
+
+ConeResult ConeHullBuilder::build_from_pixels(std::span<const wire::PixelSample> pixels,
                                               bool measured, double surface_margin_m,
                                               geo::Polytope& out) {
+  return pixels_cone(pixels, {}, measured, SurfaceMargin{}, surface_margin_m, out);
+}
+
+ConeResult ConeHullBuilder::build_from_points(std::span<const wire::Point3f> points,
+                                              std::span<const float> amplitude, bool measured,
+                                              const SurfaceMargin& margin, geo::Polytope& out) {
+  return points_cone(points, amplitude, measured, margin, margin.fixed(), out);
+}
+
+ConeResult ConeHullBuilder::build_from_points(std::span<const wire::Point3f> points, bool measured,
+                                              double surface_margin_m, geo::Polytope& out) {
+  return points_cone(points, {}, measured, SurfaceMargin{}, surface_margin_m, out);
+}
+
+ConeResult ConeHullBuilder::pixels_cone(std::span<const wire::PixelSample> pixels,
+                                        std::span<const float> amplitude, bool measured,
+                                        const SurfaceMargin& margin, double fixed_margin_m,
+                                        geo::Polytope& out) {
   if (pixels.empty()) return safe_state(ConeStatus::kBadInput, out);
+  const bool with_amplitude = !amplitude.empty();
+  if (with_amplitude && amplitude.size() != pixels.size())
+    return safe_state(ConeStatus::kBadInput, out);
   const cam::Intrinsics& k = camera_.intrinsics;
   std::fill(rows_.begin(), rows_.end(), Row{std::numeric_limits<std::int32_t>::max(), -1});
   int y0 = k.height, y1 = -1;
-  float min_range = std::numeric_limits<float>::infinity();
-  for (const wire::PixelSample& p : pixels) {
+  double min_start = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const wire::PixelSample& p = pixels[i];
     if (p.x >= k.width || p.y >= k.height) return safe_state(ConeStatus::kBadInput, out);
     Row& r = rows_[p.y];
     r.lo = std::min<std::int32_t>(r.lo, p.x);
     r.hi = std::max<std::int32_t>(r.hi, p.x);
     y0 = std::min<int>(y0, p.y);
     y1 = std::max<int>(y1, p.y);
-    // No usable range: unknown depth, the whole ray (sticky 0).
-    min_range = p.range > 0.0f && std::isfinite(p.range) ? std::min(min_range, p.range) : 0.0f;
+    // No usable range: unknown depth, the whole ray (0, below every other start).
+    const double m = with_amplitude ? static_cast<double>(margin.at(amplitude[i])) : fixed_margin_m;
+    min_start = std::min(min_start, pixel_start_range(p.range, m));
   }
   std::size_t count = 0;
   bool box = false;
   if (!silhouette_from_rows(y0, y1, count, box)) return safe_state(ConeStatus::kBadInput, out);
-  const double start = measured ? cone_start_range(min_range, surface_margin_m) : 0.0;
+  const double start = measured ? cone_start_of(min_start) : 0.0;
   ConeResult r = build_polygon(std::span<const geo::Pixel>(corners_.data(), count), start, out);
   if (box && r.status == ConeStatus::kOk) r.status = ConeStatus::kBoxSilhouette;
   return r;
 }
 
-ConeResult ConeHullBuilder::build_from_points(std::span<const wire::Point3f> points, bool measured,
-                                              double surface_margin_m, geo::Polytope& out) {
+ConeResult ConeHullBuilder::points_cone(std::span<const wire::Point3f> points,
+                                        std::span<const float> amplitude, bool measured,
+                                        const SurfaceMargin& margin, double fixed_margin_m,
+                                        geo::Polytope& out) {
   if (points.empty() || points.size() % 2 != 0) return safe_state(ConeStatus::kBadInput, out);
+  const bool with_amplitude = !amplitude.empty();
+  if (with_amplitude && 2 * amplitude.size() != points.size())
+    return safe_state(ConeStatus::kBadInput, out);
   const cam::Intrinsics& k = camera_.intrinsics;
   const Vec3 f = camera_.focal_point();
   std::fill(rows_.begin(), rows_.end(), Row{std::numeric_limits<std::int32_t>::max(), -1});
   int y0 = k.height, y1 = -1;
-  double min_range = std::numeric_limits<double>::infinity();
+  double min_start = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); i += 2) {
     const Vec3 p0(points[i].x, points[i].y, points[i].z);
     const Vec3 p1(points[i + 1].x, points[i + 1].y, points[i + 1].z);
@@ -276,13 +325,14 @@ ConeResult ConeHullBuilder::build_from_points(std::span<const wire::Point3f> poi
     r.hi = std::max(r.hi, x);
     y0 = std::min(y0, y);
     y1 = std::max(y1, y);
-    min_range = std::min(min_range, (p0 - f).norm());
+    const double m =
+        with_amplitude ? static_cast<double>(margin.at(amplitude[i / 2])) : fixed_margin_m;
+    min_start = std::min(min_start, pixel_start_range(static_cast<float>((p0 - f).norm()), m));
   }
   std::size_t count = 0;
   bool box = false;
   if (!silhouette_from_rows(y0, y1, count, box)) return safe_state(ConeStatus::kBadInput, out);
-  const double start =
-      measured ? cone_start_range(static_cast<float>(min_range), surface_margin_m) : 0.0;
+  const double start = measured ? cone_start_of(min_start) : 0.0;
   ConeResult r = build_polygon(std::span<const geo::Pixel>(corners_.data(), count), start, out);
   if (box && r.status == ConeStatus::kOk) r.status = ConeStatus::kBoxSilhouette;
   return r;

@@ -32,17 +32,36 @@
 //     rays at z_near (first n) and at z_far (next n), in the polygon's order. 2n vertices, n + 2
 //     planes for n polygon corners (n <= max_hull_vertices + 4).
 //
-// Near plane: depth-detected objects start at range start = min over the object's pixels of the
-// measured range, minus surface_margin_m (cone_start_range()); every point of the cone's rays with
-// range >= start has camera z >= start x min over the polygon of the ray's z per metre, which is
-// attained at a corner (|n|^2 is convex): z_near = start x that minimum, at least near_m. This
-// uses one number per object (its minimum range), so the camera, the gateway from level-2 pixels,
-// from level-3 points, and from reduce_to_silhouette()'s corner pixels all get the same cone.
-// The margin must cover the sensor's range noise where an object is seen by few pixels (the
-// minimum over many pixels is biased low, over one pixel it is not): on the demo, 5 cm passes
-// every frame of both PMD cameras, 0 cm does not (test_cone_hull_sim.cpp). A valid pixel beside
-// an invalid one may hold part of a surface the sensor could not measure, in front of its own
-// range: the unseen regions are therefore grown by a pixel (unseen_mask.hpp).
+// Near plane: depth-detected objects start at range start = max(0, min over the object's pixels
+// i of (range_i - margin_i)) (pixel_start_range(), cone_start_of()); every point of the cone's
+// rays with range >= start has camera z >= start x min over the polygon of the ray's z per
+// metre, which is attained at a corner (|n|^2 is convex): z_near = start x that minimum, at least
+// near_m. This uses one number per object (its minimum start), so the camera, the gateway from
+// level-2 pixels and level-3 points (each with its amplitude, PROTOCOL.md 5.3) get the same
+// cone, and reduce_to_silhouette()'s corner pixels (object_summary.hpp) one no shorter.
+// The margin (SurfaceMargin) covers the sensor's range noise at each pixel: margin_i =
+// max(surface_margin_m, k sigma_i), sigma_i the pixel's range noise as B.a computes it
+// (range_noise.hpp: 5 mm / amplitude), at most kMaxSurfaceMarginM as B.a's tolerance; without an
+// amplitude image the fixed sigma (5 mm: the floor wins). Every pixel's true surface then lies
+// behind the cone's start unless its own noise exceeds k sigma_i, whatever the other pixels of
+// its piece measured; with the fixed 5 cm alone it did not on 31 % of pmd1's interior object
+// pixels on the demo (far, dark: the true surface up to 0.58 m in front of range - 5 cm), and
+// only the minimum over each piece's pixels (biased low) kept the cones whole there
+// (tests/shared/pipeline/test_cone_margin_sim.cpp, which also checks that the simulator's noise
+// is this model: (range - truth) / sigma has mean 0, sd 1.0). k = kSurfaceMarginKSigma = 5, as
+// B.a: what can fail is the one pixel nearest the truth of a piece, some 7 pieces per PMD frame
+// against B.a's 5,000 robot pixels, so 5 sigma (one-sided tail 2.9e-7) makes a piece starting
+// behind its nearest pixel's surface rarer than one frame in 10^5; a smaller k would match B.a's
+// per-frame rate (k = 3.5: one in 700) but B.a's failure is the safe side (a robot pixel left
+// unknown) and this one is not. The price (demo, all 200 frames, pmd1 / pmd2): pieces start
+// 0.51 / 0.22 m earlier (mean; k = 4: 0.40 / 0.17, k = 3: 0.28 / 0.12), the distance from the
+// robot to the closest detected object drops from 0.39 to 0.25 m / 0.19 to 0.15 m mean; the
+// level-5 distance of a single PMD camera is 0 before and after (its unseen space reaches the
+// robot). The floor covers what the noise model does not (mixed pixels, systematic error). The
+// cap: at the PMD's confidence threshold (amplitude 0.03, hal/sim PmdNoise::min_amplitude) 5 sigma
+// is 0.83 m, so 1 m binds only below amplitude 0.025, which the sensor flags invalid. A valid pixel
+// beside an invalid one may hold part of a surface the sensor could not measure, in front of its
+// own range: the unseen regions are therefore grown by a pixel (unseen_mask.hpp).
 // Colour objects and unseen regions: start 0, z_near = near_m (the whole cone).
 // Far plane: the largest camera z of the monitored volume's 8 corners, at most far_m (points
 // beyond the box do not matter; for a range-limited sensor the plane stays at far_m: a superset).
@@ -60,6 +79,7 @@
 #include "shared/geometry/hull2d.hpp"
 #include "shared/geometry/polytope.hpp"
 #include "shared/geometry/types.hpp"
+#include "shared/pipeline/range_noise.hpp"
 #include "shared/wire/payload_common.hpp"
 
 namespace vigil::pipeline {
@@ -75,8 +95,37 @@ constexpr std::size_t cone_plane_capacity(int max_hull_vertices) {
   return static_cast<std::size_t>(max_hull_vertices) + 6;
 }
 
-// Range (metres) at which a cone starts: depth-detected objects max(0, min_range - margin);
-// 0 (the whole cone) when min_range is not finite (no range known) or not measured.
+inline constexpr float kSurfaceMarginKSigma = 5.0f;  // k (near plane, above)
+inline constexpr float kMaxSurfaceMarginM = 1.0f;    // RobotClassifyParams::max_tolerance_m
+
+// How far in front of a depth pixel's measured range its object's true surface may lie (near
+// plane, above). The camera and the gateway use the defaults with min_m from
+// PipelineSettings::surface_margin_m.
+struct SurfaceMargin {
+  float min_m = 0.05f;  // floor (PipelineSettings::surface_margin_m)
+  float k_sigma = kSurfaceMarginKSigma;
+  float sigma_at_unit_amplitude_m = kPmdSigmaAtUnitAmplitudeM;
+  float max_m = kMaxSurfaceMarginM;  // cap (a floor above it wins)
+  // Margin of a pixel with normalised amplitude `amplitude`: k sigma within [min_m, max(min_m,
+  // max_m)] (range_noise.hpp's noise_tolerance(): an unusable amplitude, <= 0 or NaN, gives the
+  // cap); +infinity (the whole ray) when a member is negative or not finite. O(1).
+  float at(float amplitude) const;
+  // Without an amplitude image: the fixed sigma's margin, at(1). O(1).
+  float fixed() const { return at(1.0f); }
+};
+
+// One pixel's contribution to its cone's start: range - margin (negative when the margin
+// exceeds the range); 0 when the range is unusable (not finite or <= 0: unknown depth, the whole
+// ray) or the margin is not finite or negative. A cone starts at cone_start_of(the minimum over
+// its pixels). O(1).
+double pixel_start_range(float range_m, double margin_m);
+// Range (metres) at which a cone starts, from the minimum of its pixels' pixel_start_range():
+// that minimum when positive and finite, else 0 (the whole cone). O(1).
+double cone_start_of(double min_pixel_start_m);
+
+// Range at which a cone starts for one margin on every pixel: depth-detected objects max(0,
+// min_range - margin); 0 (the whole cone) when min_range is not finite (no range known) or not
+// measured. The robot's shadow cones (margin 0: from its rendered surface).
 double cone_start_range(float min_range_m, double surface_margin_m);
 
 enum class ConeStatus : std::uint8_t {
@@ -115,17 +164,26 @@ class ConeHullBuilder {
                    geo::Polytope& out);
 
   // Gateway, level 2: the cone of an object's pixel list. measured: a depth camera's detected
-  // object (the cone starts at min range - surface_margin_m); otherwise the whole cone. Same
-  // polytope as build() with the object's silhouette and its cone_start_range(). O(pixels +
-  // image height), no heap.
+  // object (the cone starts at the minimum over its pixels of range - margin.at(amplitude);
+  // amplitude empty: margin.fixed()); otherwise the whole cone. Same polytope as build() with the
+  // object's silhouette and cone_start_of() its ObjectSummary::min_start_m. amplitude neither
+  // empty nor one per pixel: kBadInput. O(pixels + image height), no heap.
+  ConeResult build_from_pixels(std::span<const wire::PixelSample> pixels,
+                               std::span<const float> amplitude, bool measured,
+                               const SurfaceMargin& margin, geo::Polytope& out);
+  // The same with one margin for every pixel (min range - surface_margin_m).
   ConeResult build_from_pixels(std::span<const wire::PixelSample> pixels, bool measured,
                                double surface_margin_m, geo::Polytope& out);
 
   // Gateway, level 3: the cone of an object's point pairs as lift.hpp writes them (per pixel
-  // near/measured point, far point). The pixel is the far point projected and rounded, the range
-  // |first point - focal point|. Same polytope as build_from_pixels() (to float rounding of the
-  // points). An odd count, a non-finite point or one that projects outside the image:
-  // kBadInput. O(points + image height), no heap.
+  // near/measured point, far point), amplitude one per pair (or empty). The pixel is the far
+  // point projected and rounded, the range |first point - focal point| (rounded to float). Same
+  // polytope as build_from_pixels() (to float rounding of the points). An odd count, a
+  // non-finite point or one that projects outside the image, an amplitude count other than 0 or
+  // the pairs': kBadInput. O(points + image height), no heap.
+  ConeResult build_from_points(std::span<const wire::Point3f> points,
+                               std::span<const float> amplitude, bool measured,
+                               const SurfaceMargin& margin, geo::Polytope& out);
   ConeResult build_from_points(std::span<const wire::Point3f> points, bool measured,
                                double surface_margin_m, geo::Polytope& out);
 
@@ -144,6 +202,13 @@ class ConeHullBuilder {
   bool silhouette_from_rows(int y0, int y1, std::size_t& count, bool& box);
   ConeResult build_polygon(std::span<const geo::Pixel> corners, double start_range_m,
                            geo::Polytope& out);
+  // The two gateway paths; amplitude empty: fixed_margin_m on every pixel.
+  ConeResult pixels_cone(std::span<const wire::PixelSample> pixels,
+                         std::span<const float> amplitude, bool measured,
+                         const SurfaceMargin& margin, double fixed_margin_m, geo::Polytope& out);
+  ConeResult points_cone(std::span<const wire::Point3f> points, std::span<const float> amplitude,
+                         bool measured, const SurfaceMargin& margin, double fixed_margin_m,
+                         geo::Polytope& out);
   ConeResult safe_state(ConeStatus status, geo::Polytope& out) const;
   // Footprint polygon (doubled pixel coordinates) -> convex polygon of normalised rays in poly_.
   std::size_t map_polygon(std::span<const geo::Pixel> doubled);

@@ -760,7 +760,7 @@ RobotClassifyStats classify_depth_pixels(int w, int h, std::uint8_t* classes, co
   const ClassCounts before = count_classes(classes, n);
   const float k_sigma_1 = params.k_sigma * params.sigma_at_unit_amplitude_m;
   const float lo = params.min_tolerance_m, hi = params.max_tolerance_m;
-  const float fixed = std::clamp(k_sigma_1, lo, hi);
+  const float fixed = fixed_noise_tolerance(k_sigma_1, lo, hi);
   RobotClassifyStats st;
   for (int y = 0; y < h; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
@@ -788,8 +788,7 @@ RobotClassifyStats classify_depth_pixels(int w, int h, std::uint8_t* classes, co
         behind = rg[x] >= rr[x] - lo ? 1u : 0u;
         if (behind == 0 && (fg & rendered) != 0 && rg[x] >= rr[x] - hi) {
           // No usable amplitude (<= 0 or NaN): the widest tolerance.
-          const float a = amplitude[base + x];
-          const float tol = a > 0.0f ? std::clamp(k_sigma_1 / std::min(a, 1.0f), lo, hi) : hi;
+          const float tol = noise_tolerance(amplitude[base + x], k_sigma_1, lo, hi);
           behind = rg[x] >= rr[x] - tol ? 1u : 0u;
         }
       } else {

@@ -75,6 +75,7 @@
 #include "shared/geometry/types.hpp"
 #include "shared/pipeline/image.hpp"
 #include "shared/pipeline/mask_morphology.hpp"
+#include "shared/pipeline/range_noise.hpp"
 #include "shared/robot/kinematic_model.hpp"
 
 namespace vigil::pipeline {
@@ -172,15 +173,16 @@ struct RobotClassifyParams {
   // Depth: a foreground pixel is robot when range >= robot_range - tolerance, with tolerance =
   // max(min_tolerance_m, k_sigma * sigma) and sigma the range noise of the pixel: with an
   // amplitude image, sigma_at_unit_amplitude_m / amplitude (a time-of-flight camera's phase noise
-  // falls with the returned amplitude: depth_background.hpp), else sigma_at_unit_amplitude_m.
+  // falls with the returned amplitude: depth_background.hpp), else sigma_at_unit_amplitude_m
+  // (range_noise.hpp's noise_tolerance(), which A.d's cone start shares).
   // k_sigma 5, not the segmentation's 4: the robot covers some 5,000 pixels of a PMD frame, and
   // at 4 sigma (one-sided tail 3.2e-5) one frame in six would report a robot pixel unknown from
   // noise alone; at 5 sigma (2.9e-7) one in 700. An object less than this in front of the robot
   // along a ray cannot be told from the robot's own noisy surface there anyway.
   float k_sigma = 5.0f;
   float min_tolerance_m = 0.03f;
-  float sigma_at_unit_amplitude_m = 0.005f;  // PMD vision 19k order (hal/sim PmdNoise default)
-  float max_tolerance_m = 1.0f;              // cap (a near-zero amplitude would give any range)
+  float sigma_at_unit_amplitude_m = kPmdSigmaAtUnitAmplitudeM;  // range_noise.hpp
+  float max_tolerance_m = 1.0f;  // cap (a near-zero amplitude would give any range)
 };
 
 struct RobotClassifyStats {

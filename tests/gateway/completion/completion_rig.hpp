@@ -29,6 +29,7 @@ namespace vigil::completion::test {
 using geo::Vec2;
 using geo::Vec3;
 using pipeline::test::SimCamera;
+using pipeline::test::surface_point;
 
 // pixels_per_object 0: every pixel of the image (no reduced lists).
 inline pipeline::PipelineCapacity pipeline_capacity(bool depth, int pixels_per_object = 0) {
@@ -192,43 +193,6 @@ class TruthRays {
   Vec3 origin_;
   std::vector<sim::PreparedPrimitive> prims_;
 };
-
-// Random point on the surface of a box, cylinder or sphere primitive (capsules: false).
-inline bool surface_point(const sim::ScenePrimitive& p, std::mt19937& rng, Vec3& out) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  switch (p.kind) {
-    case sim::ShapeKind::kBox: {
-      const Vec3 h = p.box.half_extents;
-      Vec3 q(h.x() * (2 * u(rng) - 1), h.y() * (2 * u(rng) - 1), h.z() * (2 * u(rng) - 1));
-      const int axis = static_cast<int>(u(rng) * 3) % 3;
-      q[axis] = u(rng) < 0.5 ? -h[axis] : h[axis];
-      out = p.box.pose * q;
-      return true;
-    }
-    case sim::ShapeKind::kCylinder: {
-      const double r = p.cylinder.radius, hh = p.cylinder.half_height;
-      const double a = 6.283185307179586 * u(rng);
-      Vec3 q;
-      if (u(rng) < 0.8) {
-        q = Vec3(r * std::cos(a), r * std::sin(a), hh * (2 * u(rng) - 1));
-      } else {
-        const double s = r * std::sqrt(u(rng));
-        q = Vec3(s * std::cos(a), s * std::sin(a), u(rng) < 0.5 ? -hh : hh);
-      }
-      out = p.cylinder.pose * q;
-      return true;
-    }
-    case sim::ShapeKind::kSphere: {
-      Vec3 d(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
-      if (d.norm() < 1e-3) d = Vec3::UnitZ();
-      out = p.sphere.center + p.sphere.radius * d.normalized();
-      return true;
-    }
-    case sim::ShapeKind::kCapsule:
-      return false;
-  }
-  return false;
-}
 
 // A visible object surface point with the pixel it falls in.
 struct SurfaceSample {

@@ -4,9 +4,11 @@
 // the cell as installed, as the paper learns it from the workcell's CAD model), and the ground
 // truth coverage measure of issue 3's proof.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <span>
 #include <vector>
 
@@ -136,6 +138,44 @@ inline const FrameResult& render_and_process(sim::World& world, SimCamera& cam,
   const FrameMeta meta = render_frame(world, cam, seed, k, joints);
   return cam.depth() ? pipe.process(cam.depth_frame(), meta, &joints)
                      : pipe.process(cam.bayer_frame(), meta, &joints);
+}
+
+// Random point on the surface of a box, cylinder or sphere primitive (capsules: false), for
+// ground-truth samples.
+inline bool surface_point(const sim::ScenePrimitive& p, std::mt19937& rng, geo::Vec3& out) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  switch (p.kind) {
+    case sim::ShapeKind::kBox: {
+      const geo::Vec3 h = p.box.half_extents;
+      geo::Vec3 q(h.x() * (2 * u(rng) - 1), h.y() * (2 * u(rng) - 1), h.z() * (2 * u(rng) - 1));
+      const int axis = static_cast<int>(u(rng) * 3) % 3;
+      q[axis] = u(rng) < 0.5 ? -h[axis] : h[axis];
+      out = p.box.pose * q;
+      return true;
+    }
+    case sim::ShapeKind::kCylinder: {
+      const double r = p.cylinder.radius, hh = p.cylinder.half_height;
+      const double a = 6.283185307179586 * u(rng);
+      geo::Vec3 q;
+      if (u(rng) < 0.8) {
+        q = geo::Vec3(r * std::cos(a), r * std::sin(a), hh * (2 * u(rng) - 1));
+      } else {
+        const double s = r * std::sqrt(u(rng));
+        q = geo::Vec3(s * std::cos(a), s * std::sin(a), u(rng) < 0.5 ? -hh : hh);
+      }
+      out = p.cylinder.pose * q;
+      return true;
+    }
+    case sim::ShapeKind::kSphere: {
+      geo::Vec3 d(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
+      if (d.norm() < 1e-3) d = geo::Vec3::UnitZ();
+      out = p.sphere.center + p.sphere.radius * d.normalized();
+      return true;
+    }
+    case sim::ShapeKind::kCapsule:
+      return false;
+  }
+  return false;
 }
 
 // Training frames are drawn from a seed stream the run never uses.

@@ -444,6 +444,83 @@ TEST(ConeHull, GatewayPathsGiveTheCamerasPolytope) {
   }
 }
 
+// The same with each pixel's amplitude (PROTOCOL.md 5.3): the camera's cone starts at the
+// object's minimum of range - margin(amplitude) (ObjectSummary::min_start_m), and so do the
+// gateway's from level-2 pixels and level-3 points with their amplitudes. A reduced list carries
+// ObjectSummary::reduced_range_m on every corner: read as amplitude-1 pixels (the completer's
+// fill) it starts where the camera does (to the float rounding down of that range), read with
+// the corners' own amplitudes no later.
+TEST(ConeHull, GatewayPathsWithAmplitudeGiveTheCamerasPolytope) {
+  for (const cam::CameraModel& c : {pmd(), distorted()}) {
+    const int w = c.intrinsics.width, h = c.intrinsics.height;
+    ConeHullBuilder camera_side(c, kBox, kMaxCorners);
+    ConeHullBuilder gateway(c, kBox, kMaxCorners);
+    const RayTable rays(c, kBox);
+    const SurfaceMargin margin;
+    std::vector<float> range(static_cast<std::size_t>(w) * h), amplitude(range.size());
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        range[i] =
+            static_cast<float>(1.5 + 2.0 * x / w + 0.3 * y / h + 0.05 * std::sin(0.7 * x * y));
+        // 0.02 .. 1: margins from the 5 cm floor to the 1 m cap.
+        amplitude[i] = static_cast<float>(0.02 + 0.98 * (0.5 + 0.5 * std::sin(0.3 * x + 0.2 * y)));
+      }
+    const ImageView<const float> rv(w, h, range), av(w, h, amplitude);
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
+    int later_than_old = 0;
+    for (const int max_pixels : {w * h, 40}) {
+      Labeller lab({w, h, 4, max_pixels, kMaxCorners});
+      for (const Shape& s : shapes(w, h)) {
+        const std::string what = s.name + (max_pixels == 40 ? " (reduced)" : "") +
+                                 (c.intrinsics.k1 != 0 ? " distorted" : "");
+        const Component& k = label_shape(lab, mask, w, h, s);
+        const ObjectSummary sum = summarize(k, rv, av, margin);
+        // Independent of the summary: the minimum over the shape's pixels, by hand.
+        double expected = std::numeric_limits<double>::infinity();
+        for (const geo::Pixel& p : s.pixels) {
+          const std::size_t i = static_cast<std::size_t>(p.y) * w + p.x;
+          const double sigma = 0.005 / std::min(1.0, static_cast<double>(amplitude[i]));
+          expected = std::min(expected, range[i] - std::clamp(5.0 * sigma, 0.05, 1.0));
+        }
+        EXPECT_NEAR(sum.min_start_m, expected, 1e-6) << what;
+        later_than_old += sum.min_start_m < static_cast<double>(sum.min_range_m) - 0.05 - 1e-3;
+        const double start = cone_start_of(sum.min_start_m);
+        Cone cam_cone, gw2, gw3;
+        ASSERT_TRUE(camera_side.build(k.silhouette, start, cam_cone).ok());
+
+        std::vector<wire::PixelSample> px(static_cast<std::size_t>(max_pixels));
+        const PixelListResult pl = object_pixel_samples(k, sum, rv, px);
+        const std::span<const wire::PixelSample> list = std::span(px).first(pl.count);
+        // Each listed pixel's amplitude as the camera sends it (list_pixels()), and as the
+        // completer fills a reduced object in (1).
+        std::vector<float> own(list.size()), one(list.size(), 1.0f);
+        for (std::size_t i = 0; i < list.size(); ++i)
+          own[i] = amplitude[static_cast<std::size_t>(list[i].y) * w + list[i].x];
+        const double tol2 = pl.reduced ? 1e-6 : 1e-12;
+        const ConeResult r2 =
+            gateway.build_from_pixels(list, pl.reduced ? one : own, true, margin, gw2);
+        ASSERT_TRUE(r2.ok()) << what;
+        expect_same(cam_cone, gw2, tol2, what + ", level 2");
+        if (pl.reduced) {  // with the corners' own amplitudes: no later than the camera
+          const ConeResult r2own = gateway.build_from_pixels(list, own, true, margin, gw3);
+          ASSERT_TRUE(r2own.ok()) << what;
+          EXPECT_LE(r2own.z_near, r2.z_near + 1e-12) << what;
+        }
+
+        std::vector<wire::Point3f> pts(2 * list.size());
+        const LiftStats ls = lift_object(rays, wire::ObjectKind::kDetected, list, pts);
+        ASSERT_TRUE(ls.ok) << what;
+        ASSERT_TRUE(gateway.build_from_points(pts, pl.reduced ? one : own, true, margin, gw3).ok())
+            << what;
+        expect_same(cam_cone, gw3, 2e-5, what + ", level 3");
+      }
+    }
+    // Not vacuous: most shapes start earlier than the old rule (minimum range - 5 cm).
+    EXPECT_GT(later_than_old, 10);
+  }
+}
+
 TEST(ConeHull, BadInputGivesTheWholeImageCone) {
   const cam::CameraModel c = pmd();
   ConeHullBuilder builder(c, kBox, kMaxCorners);

@@ -9,8 +9,11 @@
 //    border pixels also 8 sub-pixel rays of the footprint, where the object is what they see;
 //  - points sampled on the objects' primitive surfaces and visible from the camera (no primitive
 //    in front of them) whose pixel lies inside a detected silhouette: inside such a hull too.
-// "Every true object surface point lies inside its detected hull." The depth cones start at the
-// object's smallest measured range minus PipelineSettings' default surface margin (5 cm).
+// "Every true object surface point lies inside its detected hull." The depth cones start as the
+// camera's do: at the object's minimum over its pixels of range - margin, the margin 5 sigma of
+// the pixel's amplitude-given noise, at least PipelineSettings' default 5 cm (cone_hull.hpp).
+// (With 5 cm alone, the rule before, every frame passed too: test_cone_margin_sim.cpp shows why
+// and what the per-pixel margin adds.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,7 +38,7 @@ namespace {
 using geo::Vec2;
 using geo::Vec3;
 
-constexpr double kSurfaceMargin = 0.05;  // PipelineSettings::surface_margin_m's default
+const SurfaceMargin kSurfaceMargin{};  // PipelineSettings::surface_margin_m's default floor
 constexpr int kMaxCorners = 64;
 using Cone =
     geo::FixedPolytope<cone_vertex_capacity(kMaxCorners), cone_plane_capacity(kMaxCorners)>;
@@ -67,43 +70,6 @@ struct Stats {
   long failures = 0;
   long bad_cones = 0;
 };
-
-// Random point on the surface of a box, cylinder or sphere primitive (others: false).
-bool surface_point(const sim::ScenePrimitive& p, std::mt19937& rng, Vec3& out) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  switch (p.kind) {
-    case sim::ShapeKind::kBox: {
-      const Vec3 h = p.box.half_extents;
-      Vec3 q(h.x() * (2 * u(rng) - 1), h.y() * (2 * u(rng) - 1), h.z() * (2 * u(rng) - 1));
-      const int axis = static_cast<int>(u(rng) * 3) % 3;
-      q[axis] = u(rng) < 0.5 ? -h[axis] : h[axis];
-      out = p.box.pose * q;
-      return true;
-    }
-    case sim::ShapeKind::kCylinder: {
-      const double r = p.cylinder.radius, hh = p.cylinder.half_height;
-      const double a = 6.283185307179586 * u(rng);
-      Vec3 q;
-      if (u(rng) < 0.8) {
-        q = Vec3(r * std::cos(a), r * std::sin(a), hh * (2 * u(rng) - 1));
-      } else {
-        const double s = r * std::sqrt(u(rng));
-        q = Vec3(s * std::cos(a), s * std::sin(a), u(rng) < 0.5 ? -hh : hh);
-      }
-      out = p.cylinder.pose * q;
-      return true;
-    }
-    case sim::ShapeKind::kSphere: {
-      Vec3 d(2 * u(rng) - 1, 2 * u(rng) - 1, 2 * u(rng) - 1);
-      if (d.norm() < 1e-3) d = Vec3::UnitZ();
-      out = p.sphere.center + p.sphere.radius * d.normalized();
-      return true;
-    }
-    case sim::ShapeKind::kCapsule:
-      return false;
-  }
-  return false;
-}
 
 Stats run_camera(std::size_t index, int step) {
   sim::World world(sim::load_scenario(demo_scenario()));
@@ -153,10 +119,12 @@ Stats run_camera(std::size_t index, int step) {
     const auto add = [&](const LabellingResult& labels, bool measured) {
       const ImageView<const float> range =
           measured ? ImageView<const float>(w, h, cam.range()) : ImageView<const float>();
+      const ImageView<const float> amplitude =
+          measured ? ImageView<const float>(w, h, cam.amplitude()) : ImageView<const float>();
       for (const Component& c : labels.components) {
         if (count == hulls.size()) return;
-        const ObjectSummary sum = summarize(c, range);
-        const double start = measured ? cone_start_range(sum.min_range_m, kSurfaceMargin) : 0.0;
+        const ObjectSummary sum = summarize(c, range, amplitude, kSurfaceMargin);
+        const double start = measured ? cone_start_of(sum.min_start_m) : 0.0;
         Hull& hl = hulls[count++];
         hl.component = &c;
         if (!builder.build(c.silhouette, start, hl.cone).ok()) ++s.bad_cones;
