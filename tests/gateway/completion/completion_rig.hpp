@@ -30,6 +30,9 @@ using geo::Vec2;
 using geo::Vec3;
 using pipeline::test::SimCamera;
 using pipeline::test::surface_point;
+using pipeline::test::SurfaceSample;
+using pipeline::test::TruthRays;
+using pipeline::test::visible_object_points;
 
 // pixels_per_object 0: every pixel of the image (no reduced lists).
 inline pipeline::PipelineCapacity pipeline_capacity(bool depth, int pixels_per_object = 0) {
@@ -164,70 +167,6 @@ struct Rig {
   std::vector<std::byte> payload;
   pipeline::RobotJoints joints;
 };
-
-// Ground truth of the current frame: the scene's primitives prepared for rays from the camera.
-class TruthRays {
- public:
-  TruthRays(const sim::Scene& scene, const cam::CameraModel& model) : origin_(model.focal_point()) {
-    for (const sim::ScenePrimitive& p : scene.static_primitives)
-      prims_.push_back(sim::prepare(p, origin_));
-    for (const sim::ScenePrimitive& p : scene.dynamic_primitives)
-      prims_.push_back(sim::prepare(p, origin_));
-  }
-  // First surface along the unit direction: its truth id and distance.
-  std::uint16_t first_hit(const Vec3& dir, double& t_hit) const {
-    t_hit = std::numeric_limits<double>::infinity();
-    std::uint16_t id = sim::kTruthNone;
-    for (const sim::PreparedPrimitive& p : prims_) {
-      const double th = sim::hit_distance(p, dir);
-      if (th < t_hit) {
-        t_hit = th;
-        id = p.truth_id;
-      }
-    }
-    return id;
-  }
-  const Vec3& origin() const { return origin_; }
-
- private:
-  Vec3 origin_;
-  std::vector<sim::PreparedPrimitive> prims_;
-};
-
-// A visible object surface point with the pixel it falls in.
-struct SurfaceSample {
-  Vec3 p;
-  int x = 0, y = 0;
-};
-
-// Up to per_primitive samples per unknown-object primitive, visible from the camera (the first
-// hit along the ray is that point) and inside the image.
-inline std::vector<SurfaceSample> visible_object_points(const sim::Scene& scene,
-                                                        const cam::CameraModel& model,
-                                                        std::mt19937& rng, int per_primitive) {
-  const TruthRays rays(scene, model);
-  std::vector<SurfaceSample> out;
-  const int w = model.intrinsics.width, h = model.intrinsics.height;
-  for (const sim::ScenePrimitive& prim : scene.dynamic_primitives) {
-    if (prim.truth_id < sim::kTruthFirstObject) continue;
-    for (int i = 0; i < per_primitive; ++i) {
-      Vec3 p;
-      if (!surface_point(prim, rng, p)) break;
-      const Vec3 d = p - rays.origin();
-      const double dist = d.norm();
-      double th = 0.0;
-      if (rays.first_hit(d / dist, th) != prim.truth_id || std::abs(th - dist) > 1e-6) continue;
-      const std::optional<Vec2> px = model.project(p);
-      if (!px || !model.in_image(*px)) continue;
-      SurfaceSample s;
-      s.p = p;
-      s.x = std::clamp(static_cast<int>(std::lround(px->x())), 0, w - 1);
-      s.y = std::clamp(static_cast<int>(std::lround(px->y())), 0, h - 1);
-      out.push_back(s);
-    }
-  }
-  return out;
-}
 
 // Pieces of the occupancy containing p (within tol), by kind.
 struct Cover {

@@ -7,11 +7,14 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <span>
 #include <vector>
 
+#include "hal/sim/raycast.hpp"
 #include "hal/sim/render_colour.hpp"
 #include "hal/sim/render_depth.hpp"
 #include "hal/sim/rng.hpp"
@@ -176,6 +179,76 @@ inline bool surface_point(const sim::ScenePrimitive& p, std::mt19937& rng, geo::
       return false;
   }
   return false;
+}
+
+// Ground truth of a frame: the scene's primitives prepared for rays from the camera's focal
+// point (first surface along a ray, as the renderer sees it).
+class TruthRays {
+ public:
+  TruthRays(const sim::Scene& scene, const cam::CameraModel& model) : origin_(model.focal_point()) {
+    for (const sim::ScenePrimitive& p : scene.static_primitives)
+      prims_.push_back(sim::prepare(p, origin_));
+    for (const sim::ScenePrimitive& p : scene.dynamic_primitives)
+      prims_.push_back(sim::prepare(p, origin_));
+  }
+  // First surface along the unit direction: its truth id and distance.
+  std::uint16_t first_hit(const geo::Vec3& dir, double& t_hit) const {
+    t_hit = std::numeric_limits<double>::infinity();
+    std::uint16_t id = sim::kTruthNone;
+    for (const sim::PreparedPrimitive& p : prims_) {
+      const double th = sim::hit_distance(p, dir);
+      if (th < t_hit) {
+        t_hit = th;
+        id = p.truth_id;
+      }
+    }
+    return id;
+  }
+  // p (on the surface of primitive truth_id) is the first surface along its ray: the camera
+  // sees it, unless its pixel is outside the image.
+  bool visible(const geo::Vec3& p, std::uint16_t truth_id) const {
+    const geo::Vec3 d = p - origin_;
+    const double dist = d.norm();
+    double t_hit = 0.0;
+    return dist > 0.0 && first_hit(d / dist, t_hit) == truth_id && std::abs(t_hit - dist) <= 1e-6;
+  }
+  const geo::Vec3& origin() const { return origin_; }
+
+ private:
+  geo::Vec3 origin_;
+  std::vector<sim::PreparedPrimitive> prims_;
+};
+
+// A visible object surface point with the pixel it falls in.
+struct SurfaceSample {
+  geo::Vec3 p;
+  int x = 0, y = 0;
+};
+
+// Up to per_primitive samples per unknown-object primitive, visible from the camera (the first
+// hit along the ray is that point) and inside the image.
+inline std::vector<SurfaceSample> visible_object_points(const sim::Scene& scene,
+                                                        const cam::CameraModel& model,
+                                                        std::mt19937& rng, int per_primitive) {
+  const TruthRays rays(scene, model);
+  std::vector<SurfaceSample> out;
+  const int w = model.intrinsics.width, h = model.intrinsics.height;
+  for (const sim::ScenePrimitive& prim : scene.dynamic_primitives) {
+    if (prim.truth_id < sim::kTruthFirstObject) continue;
+    for (int i = 0; i < per_primitive; ++i) {
+      geo::Vec3 p;
+      if (!surface_point(prim, rng, p)) break;
+      if (!rays.visible(p, prim.truth_id)) continue;
+      const std::optional<geo::Vec2> px = model.project(p);
+      if (!px || !model.in_image(*px)) continue;
+      SurfaceSample s;
+      s.p = p;
+      s.x = std::clamp(static_cast<int>(std::lround(px->x())), 0, w - 1);
+      s.y = std::clamp(static_cast<int>(std::lround(px->y())), 0, h - 1);
+      out.push_back(s);
+    }
+  }
+  return out;
 }
 
 // Training frames are drawn from a seed stream the run never uses.

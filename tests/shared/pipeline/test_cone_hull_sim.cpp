@@ -149,24 +149,9 @@ Stats run_camera(std::size_t index, int step) {
     };
 
     // Ground truth geometry of this frame, prepared for rays from the focal point.
-    const sim::Scene& scene = world.scene();
-    std::vector<sim::PreparedPrimitive> prims;
-    for (const sim::ScenePrimitive& p : scene.static_primitives)
-      prims.push_back(sim::prepare(p, origin));
-    for (const sim::ScenePrimitive& p : scene.dynamic_primitives)
-      prims.push_back(sim::prepare(p, origin));
-    // First surface along unit dir: truth id and distance.
+    const TruthRays truth_rays(world.scene(), model);
     const auto first_hit = [&](const Vec3& dir, double& t_hit) {
-      t_hit = std::numeric_limits<double>::infinity();
-      std::uint16_t id = sim::kTruthNone;
-      for (const sim::PreparedPrimitive& p : prims) {
-        const double th = sim::hit_distance(p, dir);
-        if (th < t_hit) {
-          t_hit = th;
-          id = p.truth_id;
-        }
-      }
-      return id;
+      return truth_rays.first_hit(dir, t_hit);
     };
 
     const auto truth = cam.truth();
@@ -207,23 +192,10 @@ Stats run_camera(std::size_t index, int step) {
     }
 
     // Visible points on the objects' surfaces.
-    for (const sim::ScenePrimitive& prim : scene.dynamic_primitives) {
-      if (prim.truth_id < sim::kTruthFirstObject) continue;
-      for (int i = 0; i < 400; ++i) {
-        Vec3 p;
-        if (!surface_point(prim, rng, p)) break;
-        const Vec3 d = p - origin;
-        const double dist = d.norm();
-        double th = 0.0;
-        if (first_hit(d / dist, th) != prim.truth_id || std::abs(th - dist) > 1e-6) continue;
-        const std::optional<Vec2> px = model.project(p);
-        if (!px || !model.in_image(*px)) continue;
-        const int x = std::clamp(static_cast<int>(std::lround(px->x())), 0, w - 1);
-        const int y = std::clamp(static_cast<int>(std::lround(px->y())), 0, h - 1);
-        bool in_sil = false;
-        if (!covered(x, y, p, in_sil) && in_sil) fail("surface point", x, y, p);
-        s.checked_surface += in_sil ? 1 : 0;
-      }
+    for (const SurfaceSample& v : visible_object_points(world.scene(), model, rng, 400)) {
+      bool in_sil = false;
+      if (!covered(v.x, v.y, v.p, in_sil) && in_sil) fail("surface point", v.x, v.y, v.p);
+      s.checked_surface += in_sil ? 1 : 0;
     }
   }
   std::printf(

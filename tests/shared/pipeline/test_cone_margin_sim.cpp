@@ -211,22 +211,9 @@ void check_frame(Rig& rig, const FrameResult& r, ConeHullBuilder& builder, Label
 
   // Ground truth of this frame, prepared for rays from the focal point.
   const Vec3 origin = rig.model.focal_point();
-  std::vector<sim::PreparedPrimitive> prims;
-  for (const sim::ScenePrimitive& p : rig.world.scene().static_primitives)
-    prims.push_back(sim::prepare(p, origin));
-  for (const sim::ScenePrimitive& p : rig.world.scene().dynamic_primitives)
-    prims.push_back(sim::prepare(p, origin));
+  const TruthRays truth_rays(rig.world.scene(), rig.model);
   const auto first_hit = [&](const Vec3& dir, double& t_hit) {
-    t_hit = std::numeric_limits<double>::infinity();
-    std::uint16_t id = sim::kTruthNone;
-    for (const sim::PreparedPrimitive& p : prims) {
-      const double th = sim::hit_distance(p, dir);
-      if (th < t_hit) {
-        t_hit = th;
-        id = p.truth_id;
-      }
-    }
-    return id;
+    return truth_rays.first_hit(dir, t_hit);
   };
   int reported = 0;
   // The noise of pixel i whose centre ray truly hits at t_true (interior pixels only).
@@ -295,21 +282,8 @@ void check_frame(Rig& rig, const FrameResult& r, ConeHullBuilder& builder, Label
         }
     }
   }
-  for (const sim::ScenePrimitive& prim : rig.world.scene().dynamic_primitives) {
-    if (prim.truth_id < sim::kTruthFirstObject) continue;
-    for (int i = 0; i < 300; ++i) {
-      Vec3 p;
-      if (!surface_point(prim, rng, p)) break;
-      const Vec3 d = p - origin;
-      const double dist = d.norm();
-      double th = 0.0;
-      if (first_hit(d / dist, th) != prim.truth_id || std::abs(th - dist) > 1e-6) continue;
-      const std::optional<Vec2> px = rig.model.project(p);
-      if (!px || !rig.model.in_image(*px)) continue;
-      const int x = std::clamp(static_cast<int>(std::lround(px->x())), 0, w - 1);
-      const int y = std::clamp(static_cast<int>(std::lround(px->y())), 0, h - 1);
-      if (detected(x, y)) check(x, y, p);
-    }
+  for (const SurfaceSample& v : visible_object_points(rig.world.scene(), rig.model, rng, 300)) {
+    if (detected(v.x, v.y)) check(v.x, v.y, v.p);
   }
 }
 
