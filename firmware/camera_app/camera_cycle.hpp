@@ -34,7 +34,7 @@ struct CycleConfig {
   std::uint64_t dequeue_timeout_ns = 1'000'000'000;
   int robot_dof = 0;  // joints in a robot state (the robot model's dof)
   // Depth cameras at levels 1..4 repeat their foreground thresholds at least this often
-  // (PROTOCOL.md 5.9), besides sending them on every change and level switch.
+  // (PROTOCOL.md 5.9), besides sending them on every change and on entering levels 1..4.
   std::uint64_t thresholds_period_ns = 1'000'000'000;
 };
 
