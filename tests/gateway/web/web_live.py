@@ -64,6 +64,23 @@ def http(port, raw, timeout=5.0):
     return (int(m.group(1)) if m else -1), head.decode("latin-1"), body
 
 
+def run_browser(args, what, timeout_s=60, attempts=3):
+    """Runs one headless Chromium command; (stdout, stderr), or None when every attempt hung.
+    Chromium under load now and then never finishes a --virtual-time-budget run (seen once in CI,
+    a screenshot hanging for 120 s while the same page's --dump-dom had just worked): the whole
+    process group is killed and the run retried, each attempt named in the output."""
+    for attempt in range(1, attempts + 1):
+        p = subprocess.Popen(args(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+        try:
+            return p.communicate(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            print(f"note: chromium {what}: no result within {timeout_s} s (attempt {attempt} of {attempts})")
+    return None
+
+
 def read_cycles(path):
     out = {}
     with open(path) as f:
@@ -241,14 +258,15 @@ def main():
                   "--window-size=1280,900", "--virtual-time-budget=4000"]
         # Up to 4 loads, until the page shows a distance (a loaded debug build is often in stop).
         for attempt in range(4):
-            dom = subprocess.run(common + [profile(), "--dump-dom", url], capture_output=True, text=True, timeout=120)
-            m = re.search(r'id="distance" data-cycle="\d+" data-value="([^"]*)"', dom.stdout)
+            ran = run_browser(lambda: common + [profile(), "--dump-dom", url], "--dump-dom")
+            dom_out, dom_err = ran if ran is not None else ("", "chromium --dump-dom hung every time")
+            m = re.search(r'id="distance" data-cycle="\d+" data-value="([^"]*)"', dom_out)
             if m and m.group(1) != "null":
                 break
         m = re.search(r'<span class="big" id="distance" data-cycle="(\d+)" data-value="([^"]*)">([^<]*)</span>',
-                      dom.stdout)
+                      dom_out)
         if not m:
-            problems.append("no #distance with a cycle in the page's DOM: " + dom.stdout[:300] + dom.stderr[-500:])
+            problems.append("no #distance with a cycle in the page's DOM: " + dom_out[:300] + dom_err[-500:])
         else:
             cyc, value, text = int(m.group(1)), m.group(2), m.group(3)
             logged = logged_cycle(cycles_path, cyc)
@@ -265,12 +283,13 @@ def main():
                     if text.strip() != f"{want:.3f} m":
                         problems.append(f"cycle {cyc}: page text '{text}', expected '{want:.3f} m'")
                 print(f"page shows cycle {cyc}: distance {text!r} (cycles.jsonl: {want})")
-            open(os.path.join(work, "web_view_dom.html"), "w").write(dom.stdout)
+            open(os.path.join(work, "web_view_dom.html"), "w").write(dom_out)
         shot = os.path.join(work, "web_view.png")
         if os.path.exists(shot):
             os.remove(shot)
-        subprocess.run(common + [profile(), f"--screenshot={shot}", url], capture_output=True, timeout=120)
-        if not os.path.exists(shot):
+        if run_browser(lambda: common + [profile(), f"--screenshot={shot}", url], "--screenshot") is None:
+            problems.append("chromium --screenshot hung on every attempt")
+        elif not os.path.exists(shot):
             problems.append("no screenshot written")
         else:
             import cv2
@@ -302,10 +321,11 @@ def main():
     if r.returncode != 0:
         problems.append(f"vigil_report.py on the live run: exit {r.returncode}: {r.stderr[-500:]}")
     elif chromium_path:
-        subprocess.run([chromium_path, "--headless", "--no-sandbox", "--disable-gpu",
-                        profile(), "--window-size=1280,2400",
-                        "--virtual-time-budget=2000", f"--screenshot={work}/report.png",
-                        "file://" + os.path.join(work, "report.html")], capture_output=True, timeout=120)
+        # Only an illustration for a person (nothing is checked on it): a hang is noted, not failed.
+        run_browser(lambda: [chromium_path, "--headless", "--no-sandbox", "--disable-gpu",
+                             profile(), "--window-size=1280,2400",
+                             "--virtual-time-budget=2000", f"--screenshot={work}/report.png",
+                             "file://" + os.path.join(work, "report.html")], "report screenshot")
     for p in profiles:
         shutil.rmtree(p, ignore_errors=True)
     if problems:
