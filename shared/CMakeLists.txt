@@ -1,5 +1,6 @@
 # Code common to camera (firmware/) and gateway (gateway/): one body of step code for both sides.
 add_subdirectory(config)
+add_subdirectory(timing)
 add_subdirectory(geometry)
 add_subdirectory(camera)
 add_subdirectory(robot)

@@ -1,9 +1,9 @@
 #include "firmware/camera_app/camera_cycle.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 
+#include "shared/timing/steady_ns.hpp"
 #include "shared/wire/payload_status.hpp"
 #include "shared/wire/payload_thresholds.hpp"
 
@@ -11,11 +11,7 @@ namespace vigil::firmware {
 
 namespace {
 
-std::uint64_t steady_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::steady_clock::now().time_since_epoch())
-                                        .count());
-}
+using timing::steady_ns;
 
 pipeline::PipelineSettings settings_from(const wire::Configuration& c,
                                          pipeline::PipelineSettings s) {

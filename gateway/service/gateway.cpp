@@ -2,27 +2,23 @@
 #include "gateway/service/gateway.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "gateway/ssm/arm_extension.hpp"
 #include "shared/robot/urdf_loader.hpp"
+#include "shared/timing/steady_ns.hpp"
 
 namespace vigil::gateway {
 namespace {
+
+using timing::steady_ns;
 
 constexpr std::uint64_t kSecond = 1'000'000'000;
 
 std::uint64_t seconds_to_ns(double s) {
   return static_cast<std::uint64_t>(std::llround(s * 1e9));
-}
-
-std::uint64_t steady_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::steady_clock::now().time_since_epoch())
-                                        .count());
 }
 
 // The delay bound of the camera black channel (PROTOCOL.md 6): a message sealed longer ago, or

@@ -1,7 +1,6 @@
 #include "shared/pipeline/camera_pipeline.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -17,16 +16,13 @@
 #include "shared/pipeline/safety_distance.hpp"
 #include "shared/pipeline/unseen_mask.hpp"
 #include "shared/pipeline/unseen_space.hpp"
+#include "shared/timing/steady_ns.hpp"
 
 namespace vigil::pipeline {
 
 namespace {
 
-std::uint64_t steady_ns() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::steady_clock::now().time_since_epoch())
-                                        .count());
-}
+using timing::steady_ns;
 
 bool finite_nonneg(float v) {
   return std::isfinite(v) && v >= 0.0f;

@@ -1,0 +1,1 @@
+vigil_module_tests(timing DEPS vigil_timing)
