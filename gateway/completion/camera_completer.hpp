@@ -9,12 +9,14 @@
 //   level 2 object pixels    the segmentation image rebuilt from the pixels, then as level 1
 //   level 3 object points    each pixel recovered from its points, then as level 2
 //   level 4 hull vertices    each hull rebuilt (hull3d); B.a here: a hull counts as the robot's
-//                            shadow only when provably inside a rendered shadow cone
+//                            shadow only when provably inside a rendered shadow cone (the
+//                            camera's robot parts too: it ran B.a to keep them out of the
+//                            objects' hulls, not to decide for the gateway)
 //   level 5 minimum distance only the virtual part: robot shadow cones and outside pieces, for
 //                            the plausibility check of ARCHITECTURE.md principle 2
 //
 // B.a always runs here, at the robot state the caller picks (nearest the capture time): the
-// cameras run it only at level 5.
+// cameras run it only at levels 4 and 5.
 //
 // Rebuilding the segmentation image (levels 2, 3): unseen-object pixels become kInvalid, then
 // detected-object pixels kForeground with their range (a pixel in both, the camera's grown ring

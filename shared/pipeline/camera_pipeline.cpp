@@ -676,10 +676,14 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   r.classes = cls;
   if (level == 1) return finish(false);
 
-  // B.a (level 5 only; lower levels leave it to the gateway, paper III.C): the robot at the
-  // robot state's configuration, rendered into this camera, explains its own pixels.
+  // B.a (levels 4, 5; lower levels leave it to the gateway, paper III.C): the robot at the
+  // robot state's configuration, rendered into this camera, explains its own pixels. At level 4
+  // it only keeps the robot's pixels out of the objects' hulls (where an object touches the
+  // robot in the image, one hull of both would pass through the robot and be unknown as a
+  // whole); the gateway still checks every hull against its own rendering. Without a fresh
+  // robot state level 4 goes on as before: the robot's pixels stay in the objects.
   bool robot_known = false;
-  if (level == 5) {
+  if (level >= 4) {
     const bool fresh = robot != nullptr && robot->dof == robot_model.dof &&
                        robot->measured_ns <= meta.capture_ns + settings.max_robot_state_age_ns &&
                        meta.capture_ns <= robot->measured_ns + settings.max_robot_state_age_ns;
@@ -689,7 +693,7 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
       robot_known = robot::forward_kinematics(robot_model, q, link_poses) &&
                     robot::world_geometry(robot_model, link_poses, geometry);
     }
-    if (!robot_known) {
+    if (!robot_known && level == 5) {
       // Nowhere known for the robot: nothing is known to be safe.
       ++counters.stale_robot_frames;
       r.info.flags |= wire::frame_flag::kRobotStateStale;

@@ -133,12 +133,15 @@ struct Rig {
     (void)pipeline::test::render_frame(world, cam, world.scenario().seed, k, joints);
   }
 
-  const pipeline::FrameResult& process_current(std::uint64_t k) {
+  const pipeline::FrameResult& process_current(std::uint64_t k) { return process_with(k, &joints); }
+  // The camera's steps with this robot state (nullptr: the camera has none; it then skips B.a at
+  // level 4, and level 5 is the safe state).
+  const pipeline::FrameResult& process_with(std::uint64_t k, const pipeline::RobotJoints* robot) {
     pipeline::FrameMeta meta;
     meta.frame_number = static_cast<std::uint32_t>(k);
     meta.capture_ns = joints.measured_ns;
-    return cam.depth() ? pipe->process(cam.depth_frame(), meta, &joints)
-                       : pipe->process(cam.bayer_frame(), meta, &joints);
+    return cam.depth() ? pipe->process(cam.depth_frame(), meta, robot)
+                       : pipe->process(cam.bayer_frame(), meta, robot);
   }
 
   pipeline::EncodedPayload encode(const pipeline::FrameResult& r) {

@@ -180,7 +180,7 @@ void expect_equivalent(std::size_t camera, int level) {
   for (const std::uint64_t k : frames_for(rig, camera < 2 ? kDepthFrames : kColourFrames)) {
     rig.render(k);
     rig.set_level(4);
-    const pipeline::FrameResult& ref = rig.process_current(k);
+    const pipeline::FrameResult& ref = rig.process_with(k, nullptr);
     ASSERT_TRUE(ref.ok);
     std::vector<std::vector<Vec3>> camera_hulls;
     std::vector<wire::ObjectEntry> camera_entries(ref.objects.begin(), ref.objects.end());

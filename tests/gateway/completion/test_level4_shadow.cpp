@@ -1,5 +1,6 @@
-// Level 4 at the gateway: B.a runs here (the camera does not run it below level 5), and a hull
-// counts as the robot's shadow only when it lies inside a shadow cone the gateway rendered.
+// Level 4 at the gateway: B.a runs here too (the camera runs it only to keep the robot's pixels
+// out of the objects' hulls: test_level4_robot_parts.cpp), and a hull counts as the robot's
+// shadow only when it lies inside a shadow cone the gateway rendered.
 //  - Hand-made level-4 payloads around a rendered shadow cone (from the level-5 virtual part at
 //    the same robot state): the cone itself is robot shadow; the same hull moved 5 cm toward the
 //    camera or sideways, or a box outside the cone, is unknown; an unseen-kind hull stays unseen;
