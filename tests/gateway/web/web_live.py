@@ -105,8 +105,13 @@ def main():
                       "  - {file: " + cfg_dir + "/cameras/pmd1.yaml, level: 3}\n")
     cfg = cfg.replace("  - {file: " + cfg_dir + "/cameras/col1.yaml}\n", "")
     cfg = cfg.replace("camera_silence_periods: 2", "camera_silence_periods: 20")
+    # The scene is served only with a third of the cycle to spare (WEB.md): a debug gateway under
+    # a parallel test load overran every 10 ms cycle and never sent one (CI, 13 Dec). 100 ms
+    # cycles leave it the time; the speed-limit cadence is not what this test is about.
+    cfg = cfg.replace("cycle_s: 0.01\n", "cycle_s: 0.1\n")
     cfg = re.sub(r"controller:\n(  .*\n)+", "controller:\n  transport: socketcan\n  device: test-can\n", cfg)
     assert "level: 3}" in cfg and "col1" not in cfg and "transport: socketcan" in cfg, cfg
+    assert "cycle_s: 0.1\n" in cfg, cfg
     path = os.path.join(work, "gateway.yaml")
     open(path, "w").write(cfg)
     cycles_path = os.path.join(work, "cycles.jsonl")
@@ -285,29 +290,39 @@ def main():
                 print(f"page shows cycle {cyc}: distance {text!r} (cycles.jsonl: {want})")
             open(os.path.join(work, "web_view_dom.html"), "w").write(dom_out)
         shot = os.path.join(work, "web_view.png")
-        if os.path.exists(shot):
-            os.remove(shot)
-        if run_browser(lambda: common + [profile(), f"--screenshot={shot}", url], "--screenshot") is None:
-            problems.append("chromium --screenshot hung on every attempt")
-        elif not os.path.exists(shot):
-            problems.append("no screenshot written")
-        else:
-            import cv2
-            import numpy as np
-            img = cv2.imread(shot)
-            if img is None:
-                problems.append("screenshot is not an image")
+        # Up to 3 screenshots: the page keeps the last scene it was served, and a loaded gateway
+        # may serve none within one load's virtual-time budget (WEB.md); each attempt is named.
+        shot_problems = ["no screenshot attempt"]
+        for attempt in range(1, 4):
+            shot_problems = []
+            if os.path.exists(shot):
+                os.remove(shot)
+            if run_browser(lambda: common + [profile(), f"--screenshot={shot}", url], "--screenshot") is None:
+                shot_problems.append("chromium --screenshot hung on every attempt")
+            elif not os.path.exists(shot):
+                shot_problems.append("no screenshot written")
             else:
-                bgr = img.astype(int)
+                import cv2
+                import numpy as np
+                img = cv2.imread(shot)
+                if img is None:
+                    shot_problems.append("screenshot is not an image")
+                else:
+                    bgr = img.astype(int)
 
-                def count(b_, g_, r_, tol=60):
-                    return int(np.sum(np.all(np.abs(bgr - [b_, g_, r_]) < tol, axis=2)))
-                orange, blue = count(20, 140, 240), count(220, 90, 40, 80)
-                print(f"screenshot {shot}: {img.shape[1]}x{img.shape[0]}, orange px {orange}, blue px {blue}")
-                if orange < 200:
-                    problems.append(f"screenshot shows no robot (orange pixels {orange})")
-                if blue < 200:
-                    problems.append(f"screenshot shows no fused objects / plot (blue pixels {blue})")
+                    def count(b_, g_, r_, tol=60):
+                        return int(np.sum(np.all(np.abs(bgr - [b_, g_, r_]) < tol, axis=2)))
+                    orange, blue = count(20, 140, 240), count(220, 90, 40, 80)
+                    print(f"screenshot {attempt} {shot}: {img.shape[1]}x{img.shape[0]}, "
+                          f"orange px {orange}, blue px {blue}")
+                    if orange < 200:
+                        shot_problems.append(f"screenshot shows no robot (orange pixels {orange})")
+                    if blue < 200:
+                        shot_problems.append(f"screenshot shows no fused objects / plot (blue pixels {blue})")
+            if not shot_problems:
+                break
+            print(f"note: screenshot attempt {attempt}: " + "; ".join(shot_problems))
+        problems.extend(shot_problems)
     finally:
         stop_all()
     snaps = [json.loads(x) for x in open(snaps_path)] if os.path.exists(snaps_path) else []
