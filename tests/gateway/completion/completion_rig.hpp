@@ -133,6 +133,25 @@ struct Rig {
     (void)pipeline::test::render_frame(world, cam, world.scenario().seed, k, joints);
   }
 
+  // Frame i of n spread evenly from first_s to end_margin_s before the scenario's end, rendered;
+  // returns its index.
+  std::uint64_t render_spread(int i, int n, double first_s, double end_margin_s) {
+    const double span = world.scenario().duration_s - end_margin_s - first_s;
+    const double t = first_s + span * i / std::max(1, n - 1);
+    const auto k = static_cast<std::uint64_t>(t * cam.fps());
+    render(k);
+    return k;
+  }
+
+  // The robot's collision geometry at the joints of the frame last rendered; false when the
+  // kinematics refuse them.
+  bool robot_geometry(robot::RobotGeometry& g) const {
+    robot::LinkPoses poses;
+    const std::span<const double> q(joints.q.data(), static_cast<std::size_t>(joints.dof));
+    return robot::forward_kinematics(world.robot_model(), q, poses) &&
+           robot::world_geometry(world.robot_model(), poses, g);
+  }
+
   const pipeline::FrameResult& process_current(std::uint64_t k) { return process_with(k, &joints); }
   // The camera's steps with this robot state (nullptr: the camera has none; it then skips B.a at
   // level 4, and level 5 is the safe state).

@@ -90,19 +90,13 @@ LevelStats run_level(int level) {
   pipeline::RobotRenderer renderer(
       rig.model, pipeline::recommended_cover_px(rig.model.type, pipeline::MorphologyOptions{}));
   std::vector<float> robot_range(n);
-  robot::LinkPoses poses;
   robot::RobotGeometry geometry;
 
   LevelStats st;
-  const double duration = rig.world.scenario().duration_s;
   for (int i = 0; i < kFrames; ++i) {
     // Over the run: the person walks in (0-1 s) and stands by the moving robot (1-3 s).
-    const double t = 0.5 + (duration - 0.6) * i / std::max(1, kFrames - 1);
-    const auto k = static_cast<std::uint64_t>(t * rig.cam.fps());
-    rig.render(k);
-    const std::span<const double> q(rig.joints.q.data(), static_cast<std::size_t>(rig.joints.dof));
-    if (!robot::forward_kinematics(rig.world.robot_model(), q, poses) ||
-        !robot::world_geometry(rig.world.robot_model(), poses, geometry)) {
+    const std::uint64_t k = rig.render_spread(i, kFrames, 0.5, 0.1);
+    if (!rig.robot_geometry(geometry)) {
       ADD_FAILURE() << "robot geometry";
       break;
     }

@@ -43,19 +43,12 @@ struct Figures {
 
 Figures run(std::size_t camera, int frames) {
   Rig rig(camera, 3);
-  robot::LinkPoses poses;
   robot::RobotGeometry geometry;
   pipeline::SafetyZone zone;
   Figures f;
-  const double duration = rig.world.scenario().duration_s;
   for (int i = 0; i < frames; ++i) {
-    const double t = 1.0 + (duration - 2.0) * i / std::max(1, frames - 1);
-    const auto k = static_cast<std::uint64_t>(t * rig.cam.fps());
-    rig.render(k);
-    const std::span<const double> q(rig.joints.q.data(), static_cast<std::size_t>(rig.joints.dof));
-    if (!robot::forward_kinematics(rig.world.robot_model(), q, poses) ||
-        !robot::world_geometry(rig.world.robot_model(), poses, geometry) ||
-        !pipeline::build_safety_zone(geometry, 0.0, zone)) {
+    const std::uint64_t k = rig.render_spread(i, frames, 1.0, 1.0);
+    if (!rig.robot_geometry(geometry) || !pipeline::build_safety_zone(geometry, 0.0, zone)) {
       ADD_FAILURE() << "robot geometry";
       break;
     }
@@ -76,7 +69,7 @@ Figures run(std::size_t camera, int frames) {
     f.level3_sum += std::isfinite(d3) ? d3 : 0.0;
     f.level4_sum += std::isfinite(d4) ? d4 : 0.0;
     f.old_sum += std::isfinite(d_old) ? d_old : 0.0;
-    EXPECT_GE(d4, d3 - 1e-3) << "camera " << camera << " t " << t;
+    EXPECT_GE(d4, d3 - 1e-3) << "camera " << camera << " frame " << k;
   }
   std::printf(
       "camera %zu, %d frames: closest unknown piece, mean over frames: level 3 %.3f m, level 4 "
