@@ -114,9 +114,9 @@ struct FrameResult {
 // After complete() (and process() at level 5): detected objects (kDetected), unseen regions
 // (kUnseen), the robot's shadow cones (kRobot: B.a ran when info.robot_state_sequence !=
 // kNoRobotState), outside pieces. After process() at level 4: the same (B.a ran when the camera
-// held a fresh robot state; without one the robot is among the kDetected hulls). Otherwise (levels 0..3, a rejected frame,
-// level 5 without a robot state) ok is false and both spans are empty. Spans valid until the next
-// call.
+// held a fresh robot state; without one the robot is among the kDetected hulls). Otherwise
+// (levels 0..3, a rejected frame, level 5 without a robot state) ok is false and both spans are
+// empty. Spans valid until the next call.
 struct Occupancy {
   bool ok = false;
   wire::FrameInfo info;  // flags: kDegraded, kCapacityOverflow, kRobotStateStale
