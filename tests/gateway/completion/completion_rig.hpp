@@ -26,6 +26,14 @@
 
 namespace vigil::completion::test {
 
+// An optimised, uninstrumented host build: the simulator runs 10-30x faster than in Debug or
+// under the sanitizers (or qemu), so the tests afford more frames.
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__) && !defined(__aarch64__)
+inline constexpr bool kFastBuild = true;
+#else
+inline constexpr bool kFastBuild = false;
+#endif
+
 using geo::Vec2;
 using geo::Vec3;
 using pipeline::test::SimCamera;

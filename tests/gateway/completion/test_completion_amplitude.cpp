@@ -26,11 +26,7 @@
 namespace vigil::completion::test {
 namespace {
 
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__) && !defined(__aarch64__)
-constexpr int kFrames = 12;
-#else
-constexpr int kFrames = 3;
-#endif
+constexpr int kFrames = kFastBuild ? 12 : 3;
 
 std::filesystem::path walking_human() {
   return std::filesystem::path(VIGIL_SOURCE_DIR) /

@@ -79,11 +79,7 @@ Figures run(std::size_t camera, int frames) {
   return f;
 }
 
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-constexpr int kFrames = 12;
-#else
-constexpr int kFrames = 3;
-#endif
+constexpr int kFrames = kFastBuild ? 12 : 3;
 
 TEST(Level4RobotParts, NoCloserThanLevel3AndTheOldLevel4Was) {
   const Figures pmd = run(0, kFrames);

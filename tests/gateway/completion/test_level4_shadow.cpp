@@ -205,11 +205,7 @@ void expect_demo(std::size_t camera, int frames) {
   EXPECT_GT(c.unknown_hulls, 0u) << "the person and the box stay unknown";
 }
 
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-constexpr int kDemoFrames = 10;
-#else
-constexpr int kDemoFrames = 2;
-#endif
+constexpr int kDemoFrames = kFastBuild ? 10 : 2;
 
 TEST(Level4Shadow, Pmd1DemoShadowHullsLieInRenderedCones) {
   expect_demo(kPmd1, kDemoFrames);
