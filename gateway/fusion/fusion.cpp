@@ -612,8 +612,15 @@ const FusionReport& Fusion::Impl::run(const FusionInput& in) {
     report.fused_unseen_only = best_found && best_unseen;
     report.closest_piece = best_piece.poly->empty() ? nullptr : best_piece.poly.get();
     if (report.fused_budget_exhausted) report.overflow = true;
-    for (std::size_t k = 0; k < used; ++k)
-      reports[slots[k].report].closest_piece = best_tuple[k];
+    for (std::size_t k = 0; k < used; ++k) {
+      CameraReport& rep = reports[slots[k].report];
+      rep.closest_piece = best_tuple[k];
+      const std::span<const Piece> pieces = slots[k].occ->pieces;
+      if (best_tuple[k] >= 0 && static_cast<std::size_t>(best_tuple[k]) < pieces.size()) {
+        rep.has_closest = true;
+        rep.closest_kind = pieces[static_cast<std::size_t>(best_tuple[k])].kind;
+      }
+    }
   }
   report.step_ns[static_cast<std::size_t>(Step::kFuseDistance)] = since(t0);
 
@@ -696,6 +703,8 @@ void Fusion::Impl::distance_fusion(const FusionInput& in) {
     c.robot_point = {md.robot_point.x, md.robot_point.y, md.robot_point.z};
     c.object_point = {md.object_point.x, md.object_point.y, md.object_point.z};
     c.unseen = (md.flags & wire::distance_flag::kUnseenSpaceClosest) != 0;
+    r->has_closest = !no_object;
+    r->closest_kind = c.unseen ? PieceKind::kUnseen : PieceKind::kUnknown;
     c.detected_point = {md.detected_point.x, md.detected_point.y, md.detected_point.z};
     c.has_detected = !no_object && (md.flags & wire::distance_flag::kNoDetectedObject) == 0 &&
                      c.detected_point.allFinite();

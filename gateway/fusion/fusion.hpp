@@ -94,7 +94,12 @@ struct CameraReport {
   int pieces_used = 0;       // inside the monitored volume, after growth
   int pieces_boxed = 0;      // replaced by their bounding box (too many planes, clip overflow)
   double distance = std::numeric_limits<double>::infinity();  // level 5: aged distance
-  int closest_piece = -1;                    // level 0..4: its piece in the closest fused tuple
+  int closest_piece = -1;  // level 0..4: its piece in the closest fused tuple
+  // What this camera has at its candidate's closest point, so that a report can say what limits
+  // the distance: level 0..4, the kind of its piece in the closest fused tuple; level 5, kUnseen
+  // when its own closest is space it cannot see, else kUnknown. Meaningful when has_closest.
+  bool has_closest = false;
+  PieceKind closest_kind = PieceKind::kUnknown;
   std::uint16_t implausible_by = kNoCamera;  // whose closest point (camera id or kFusedGroup)
 };
 

@@ -18,6 +18,18 @@ enum class PieceKind : std::uint8_t {
   kUnseen,       // space the camera cannot see: rays with invalid depth, outside its view volume
   kRobotShadow,  // the robot's virtual detection: the cone behind the rendered robot surface
 };
+// "unknown", "unseen", "robot_shadow" (the names in cycles.jsonl).
+inline const char* to_string(PieceKind k) {
+  switch (k) {
+    case PieceKind::kUnknown:
+      return "unknown";
+    case PieceKind::kUnseen:
+      return "unseen";
+    case PieceKind::kRobotShadow:
+      return "robot_shadow";
+  }
+  return "invalid";
+}
 
 struct Piece {
   const geo::Polytope* hull = nullptr;  // convex, world frame, metres; never empty

@@ -67,11 +67,15 @@ std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::ui
   w.put("},\"cameras\":[");
   for (std::size_t i = 0; i < r.cameras.size(); ++i) {
     const CameraCycleStatus& c = r.cameras[i];
-    w.put(
-        "%s{\"id\":%u,\"level\":%d,\"state\":\"%s\",\"age_ms\":%.3f,\"use\":\"%s\","
-        "\"rejected\":%llu,\"lost\":%llu}",
-        i ? "," : "", c.node_id, c.level, camera_state(c), ms(c.age_ns), fusion::to_string(c.use),
-        static_cast<unsigned long long>(c.rejected), static_cast<unsigned long long>(c.lost));
+    w.put("%s{\"id\":%u,\"level\":%d,\"state\":\"%s\",\"age_ms\":%.3f,\"use\":\"%s\"", i ? "," : "",
+          c.node_id, c.level, camera_state(c), ms(c.age_ns), fusion::to_string(c.use));
+    if (c.has_closest) {
+      w.put(",\"closest\":\"%s\"", fusion::to_string(c.closest_kind));
+    } else {
+      w.put(",\"closest\":null");
+    }
+    w.put(",\"rejected\":%llu,\"lost\":%llu}", static_cast<unsigned long long>(c.rejected),
+          static_cast<unsigned long long>(c.lost));
   }
   w.put("]}");
   return w.ok ? w.n : 0;

@@ -8,7 +8,10 @@
 //   distance_at_send_m, speed_limit (0..1, as sent), max_tool_speed_mps, state, faults,
 //   latency_ms (t - capture_t), source, source_camera, robot_point, object_point,
 //   shadow_beyond_robot_m3, controller, joint_age_ms, cycle_us, steps_us{...},
-//   cameras[{id, level, state, age_ms, use, rejected, lost}]
+//   cameras[{id, level, state, age_ms, use, closest, rejected, lost}]; closest says what limits
+//   the distance: the kind of the camera's piece in the closest fused tuple (level 0..4) or of
+//   its own closest point (level 5): "unknown" (detected), "unseen", "robot_shadow"; null when
+//   the camera has none (not used, nothing occupied)
 #include <cstdio>
 #include <span>
 

@@ -292,9 +292,17 @@ const CycleReport& Gateway::cycle() {
   const fusion::FusionReport& fr = *last_fusion_;
   r.joint_age_ns = have_zone && now >= zone_measured_ns_ ? now - zone_measured_ns_ : 0;
   r.fusion = &fr;
+  // A camera the fusion was not given this cycle (silent, nothing usable) was not used.
+  for (CameraCycleStatus& st : status_) {
+    st.use = fusion::CameraUse::kInvalid;
+    st.has_closest = false;
+  }
   for (const fusion::CameraReport& c : fr.cameras) {
     for (CameraCycleStatus& st : status_) {
-      if (st.node_id == c.camera_id) st.use = c.use;
+      if (st.node_id != c.camera_id) continue;
+      st.use = c.use;
+      st.has_closest = c.has_closest;
+      st.closest_kind = c.closest_kind;
     }
   }
   step(CycleStep::kFusion);

@@ -39,6 +39,8 @@ struct CameraCycleStatus {
   bool occupancy_valid = false;
   std::uint64_t age_ns = 0;  // now - capture of the frame in use
   fusion::CameraUse use = fusion::CameraUse::kInvalid;
+  bool has_closest = false;  // closest_kind: what the camera has at the closest point (fusion)
+  fusion::PieceKind closest_kind = fusion::PieceKind::kUnknown;
   completion::CompletionError error = completion::CompletionError::kOk;
   std::uint64_t rejected = 0;  // black-channel rejections so far (+ address masquerades)
   std::uint64_t lost = 0;      // messages lost (sequence gaps)

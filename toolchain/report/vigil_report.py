@@ -211,6 +211,33 @@ def pick_snapshots(snaps, path):
     return [(by_cycle[c], why) for c, why in sorted(chosen.items())]
 
 
+def limits_table(cycles, rows=8):
+    """The most frequent origins of the distance: the fused group with each fused camera's kind
+    at the closest point, or the level-5 camera whose distance was taken."""
+    counts, n = {}, 0
+    for c in cycles:
+        if c.get("distance_m") is None:
+            continue
+        cams = [k for k in c.get("cameras") or [] if isinstance(k, dict)]
+        if c.get("source") == "fused":
+            key = "fused group: " + ", ".join(
+                f"camera {k.get('id')} {k.get('closest') or '–'}" for k in cams
+                if k.get("use") == "fused")
+        elif c.get("source") == "level5":
+            own = next((k for k in cams if k.get("id") == c.get("source_camera")), {})
+            key = f"camera {c.get('source_camera')} at level 5: its own closest {own.get('closest') or '–'}"
+        else:
+            continue
+        counts[key] = counts.get(key, 0) + 1
+        n += 1
+    if n == 0:
+        return "<p>no cycle with a distance</p>"
+    top = sorted(counts.items(), key=lambda kv: -kv[1])[:rows]
+    return ("<table><tr><th>closest point</th><th>cycles</th></tr>" + "".join(
+        f"<tr><td>{html.escape(k)}</td><td>{v} ({100 * v / n:.0f} %)</td></tr>" for k, v in top) +
+        "</table>")
+
+
 def build(dir_, max_points):
     cpath = os.path.join(dir_, "cycles.jsonl")
     cycles = read_jsonl(cpath, ["t", "cycle", "distance_m", "speed_limit", "state"])
@@ -311,6 +338,8 @@ def build(dir_, max_points):
     ages_svg = svg_plot("Age of each camera's frame in use (ms)", cam_series, t0, t1, "ms") \
         if cam_series else "<p>no camera records</p>"
 
+    limits_html = limits_table(cycles)
+
     picked = pick_snapshots(snaps, spath) if snaps else []
     snap_html = []
     for k, (s, why) in enumerate(picked):
@@ -373,6 +402,13 @@ figure {{ display: inline-block; margin: 6px; }} canvas {{ border: 1px solid #cc
 <h2>Distance and speed limit</h2>
 {dist_svg}
 {limit_svg}
+<h2>What limits the distance</h2>
+<p>Per cycle with a distance, where it came from and what each camera has at the closest point
+(cycles.jsonl "closest"): <i>unknown</i> a detected object's cone, <i>unseen</i> space the camera
+cannot see, <i>robot_shadow</i> the space behind the robot from that camera. A fused closest point
+that every camera has only as unseen or shadow is space nobody sees: more or other camera
+positions, not a better algorithm, make it smaller.</p>
+{limits_html}
 <h2>Cycle times</h2>
 <table><tr><th>step</th><th>median</th><th>p99</th><th>max</th></tr>{step_table}</table>
 {steps_svg}

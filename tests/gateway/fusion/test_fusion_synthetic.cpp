@@ -98,6 +98,9 @@ TEST(Fusion, TwoCamerasKnownBoxes) {
   ASSERT_EQ(r.cameras.size(), 2u);
   EXPECT_EQ(r.cameras[0].closest_piece, 0);
   EXPECT_EQ(r.cameras[1].closest_piece, 0);
+  EXPECT_TRUE(r.cameras[0].has_closest && r.cameras[1].has_closest);
+  EXPECT_EQ(r.cameras[0].closest_kind, PieceKind::kUnknown);
+  EXPECT_EQ(r.cameras[1].closest_kind, PieceKind::kUnknown);
   EXPECT_EQ(r.cameras[0].use, CameraUse::kFused);
   ASSERT_NE(r.closest_piece, nullptr);
   EXPECT_NEAR(geo::volume(*r.closest_piece), 0.5 * 0.5 * 1.0, 1e-9);
@@ -398,6 +401,50 @@ TEST(Fusion, MixedLevelsTakeTheLargestPlausibleCandidate) {
       EXPECT_EQ(r.cameras[2].implausible_by, kFusedGroup);
     }
   }
+}
+
+// Each camera's report names what it has at the closest point (cycles.jsonl "closest"): here a
+// robot-shadow piece of camera 2 meets an unseen piece of camera 1 0.3 m from the robot (too far
+// to be the robot's: unknown), closer than the detected object both see at 0.9 m; the level-5
+// camera's own closest is unseen space.
+TEST(Fusion, ReportsNameTheKindOfEachCamerasClosestPiece) {
+  const geo::Vec3 c(0, 0, 1);
+  const pipeline::SafetyZone zone = test::sphere_zone(c, 0.3);
+  std::vector<TestCamera> cams(3);
+  cams[0].id = 1;
+  cams[0].add(box({1.2, -0.5, 0.5}, {2, 0.5, 1.5}), PieceKind::kUnknown);
+  cams[0].add(box({-1.2, -0.2, 0.8}, {-0.6, 0.2, 1.2}), PieceKind::kUnseen);
+  cams[1].id = 2;
+  cams[1].add(box({1, -1, 0}, {3, 1, 2}), PieceKind::kUnknown);
+  cams[1].add(box({-2, -1, 0}, {-0.5, 1, 2}), PieceKind::kRobotShadow);
+  cams[2].id = 3;
+  cams[2].level = 5;
+  cams[2].add(box({-3, 2.5, 0}, {3, 3, 3}), PieceKind::kUnseen);
+  const auto occ = occupancies(cams);
+  const CameraDistance dist[] = {level5_unseen(3, 0.2, {0, 0.5, 1}, kInf, {0, 0, 0})};
+  FusionInput in = input_for(occ, zone);
+  in.distances = dist;
+  Fusion f(test::test_config());
+  const FusionReport& r = f.run(in);
+  EXPECT_NEAR(r.fused_distance, 0.6 - 0.3, 1e-9);
+  ASSERT_EQ(r.cameras.size(), 3u);
+  EXPECT_TRUE(r.cameras[0].has_closest && r.cameras[1].has_closest && r.cameras[2].has_closest);
+  EXPECT_EQ(r.cameras[0].closest_piece, 1);
+  EXPECT_EQ(r.cameras[0].closest_kind, PieceKind::kUnseen);
+  EXPECT_EQ(r.cameras[1].closest_piece, 1);
+  EXPECT_EQ(r.cameras[1].closest_kind, PieceKind::kRobotShadow);
+  EXPECT_EQ(r.cameras[2].closest_kind, PieceKind::kUnseen);
+  EXPECT_STREQ(to_string(PieceKind::kRobotShadow), "robot_shadow");
+
+  // Nothing occupied at all: no camera has a closest piece.
+  std::vector<TestCamera> empty(1);
+  empty[0].id = 1;
+  empty[0].add(box({-1, -1, 3.5}, {1, 1, 4}), PieceKind::kUnknown);  // above the volume
+  const auto occ2 = occupancies(empty);
+  Fusion f2(test::test_config());
+  const FusionReport& r2 = f2.run(input_for(occ2, zone));
+  ASSERT_EQ(r2.cameras.size(), 1u);
+  EXPECT_FALSE(r2.cameras[0].has_closest);
 }
 
 TEST(Fusion, NothingPlausibleTakesTheMinimumAndNothingAtAllIsZero) {

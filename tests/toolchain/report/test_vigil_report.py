@@ -38,8 +38,9 @@ def make_run(d, n=20000):
              "distance_at_send_m": dist - 0.05, "no_object": False, "speed_limit": 0.0 if state != "monitoring" else 0.7,
              "state": state, "faults": "", "latency_ms": 30.0, "cycle_us": 800.0 + (i % 7),
              "steps_us": {"intake": 50, "completion": 300, "fusion": 400, "ssm": 20, "send": 30},
+             "source": "fused",
              "cameras": [{"id": 1, "level": 3, "state": "ok", "age_ms": 30 + i % 10, "use": "fused",
-                          "rejected": 0, "lost": 0},
+                          "closest": "unseen" if i % 4 == 0 else "unknown", "rejected": 0, "lost": 0},
                          {"id": 3, "level": 5, "state": "ok", "age_ms": 12 + i % 3, "use": "chosen",
                           "rejected": 0, "lost": 0}]}
         cycles.append(c)
@@ -109,6 +110,11 @@ def main():
         orig = next(o for o in snaps if o["cycle"] == s["cycle"])
         if s != orig:
             problems.append(f"snapshot {s['cycle']} changed on the way into the page")
+    # What limits the distance: 19,999 cycles with a distance (index 5000, unseen, has none),
+    # every fourth with camera 1 unseen.
+    if not re.search(r"fused group: camera 1 unknown</td><td>15000 \(75 %\)", page) or \
+            not re.search(r"fused group: camera 1 unseen</td><td>4999 \(25 %\)", page):
+        problems.append("the table of what limits the distance does not count the closest kinds")
     if "closest approach" not in page:
         problems.append("no caption 'closest approach'")
     # Decimation keeps the minimum and maximum of every bucket (so the planted dip survives).

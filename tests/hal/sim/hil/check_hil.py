@@ -97,6 +97,28 @@ def check_never_above_truth(cycles, truth, fails):
     return checked
 
 
+KINDS = {"unknown", "unseen", "robot_shadow", None}
+
+
+def check_closest_kinds(cycles, fails):
+    """Every camera says what it has at the closest point: a fused cycle with a distance names
+    a kind for every camera in the fused group (the closest tuple has one piece per camera)."""
+    counts = {}
+    for c in cycles:
+        fused = [k for k in c["cameras"] if k["use"] == "fused"]
+        for k in c["cameras"]:
+            if k.get("closest", "missing") not in KINDS:
+                fails.append(f"cycle {c['cycle']}: camera {k['id']} closest {k.get('closest')!r}")
+        if c["source"] == "fused" and c["distance_m"] is not None:
+            for k in fused:
+                if k["closest"] is None:
+                    fails.append(f"cycle {c['cycle']}: fused camera {k['id']} names no closest")
+            key = " + ".join(f"{k['id']}:{k['closest']}" for k in fused)
+            counts[key] = counts.get(key, 0) + 1
+    for key, n in sorted(counts.items(), key=lambda kv: -kv[1])[:5]:
+        print(f"closest fused tuple {key}: {n} cycles")
+
+
 def check_approach(cycles, truth, fails):
     run = [c for c in cycles if c["t"] >= 0]
     moving = [c for c in run if c["speed_limit"] > 0]
@@ -240,6 +262,7 @@ def main():
     else:
         if check_never_above_truth(cycles, truth, fails) == 0:
             fails.append("no cycle had a distance to check")
+        check_closest_kinds(cycles, fails)
         if args.expect == "approach":
             check_approach(cycles, truth, fails)
         elif args.expect == "camera_kill":
