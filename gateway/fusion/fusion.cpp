@@ -194,6 +194,14 @@ struct Fusion::Impl {
   std::vector<const Entry*> tuple;
   std::vector<int> best_tuple;
   Storage best_piece;
+  // Per guarded volume, the monitored volume outside each of its 6 faces (their union is M
+  // minus the guard's interior), and the clip of a leaf with one of them.
+  struct Guard {
+    geo::Aabb box;
+    std::vector<Storage> outside;
+  };
+  std::vector<Guard> guards;
+  Storage guard_clip, guard_best;
   std::vector<CameraReport> reports;
   std::vector<Candidate> candidates;
   const pipeline::SafetyZone* zone = nullptr;
@@ -212,7 +220,26 @@ Fusion::Impl::Impl(const FusionConfig& c)
       scratch(2 * (c.max_fused_planes + c.max_piece_planes + 12) + 8,
               c.max_fused_planes + c.max_piece_planes + 12),
       plane_buffer(c.max_piece_planes),
-      best_piece(c.max_fused_planes, 2 * c.max_fused_planes + 8) {
+      best_piece(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
+      guard_clip(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
+      guard_best(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8) {
+  for (const geo::Aabb& g : c.guarded_volumes) {
+    Guard& gd = guards.emplace_back();
+    gd.box = g;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side = 0; side < 2; ++side) {
+        geo::Aabb o = c.monitored_volume;
+        if (side == 0) {
+          o.max[axis] = std::min(o.max[axis], g.min[axis]);
+        } else {
+          o.min[axis] = std::max(o.min[axis], g.max[axis]);
+        }
+        if (o.empty()) continue;  // the guard reaches the boundary of M on this side
+        gd.outside.emplace_back(6, 8);
+        gd.outside.back().poly->set_aabb(o);
+      }
+    }
+  }
   const std::size_t piece_planes = c.max_piece_planes + 6;
   slots.resize(c.max_cameras);
   for (Slot& s : slots) {
@@ -244,6 +271,12 @@ Fusion::Fusion(const FusionConfig& config) {
     bad("human_speed_mps must be finite and >= 0");
   if (!std::isfinite(config.shadow_contact_m) || config.shadow_contact_m < 0.0)
     bad("shadow_contact_m must be finite and >= 0");
+  if (config.guarded_volumes.size() > kMaxGuardedVolumes)
+    bad("too many guarded_volumes (kMaxGuardedVolumes)");
+  for (const geo::Aabb& g : config.guarded_volumes) {
+    if (g.empty() || !finite_box(g) || !config.monitored_volume.intersects(g))
+      bad("guarded_volumes must be finite, non-empty boxes that meet the monitored volume");
+  }
   if (config.max_cameras == 0 || config.max_pieces_per_camera == 0 || config.max_piece_planes < 4 ||
       config.max_fused_planes < 6 || config.max_fused_pieces == 0)
     bad("capacities must be >= 1 (planes: piece >= 4, fused >= 6)");
@@ -394,13 +427,54 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
     }
     ++n.detached_shadow;  // shadows that do not touch the robot hide what they hide: unknown
   }
+  // A guarded volume (FUSION.md): only the part of the piece outside it counts. Outside one
+  // guard is a superset of outside all of them, so the distance stays a lower bound.
+  const geo::Polytope* counted = &piece;
+  pipeline::ZoneDistance z = zd;
+  const geo::Aabb pb = piece.bounds();
+  for (Guard& g : guards) {
+    if (!g.box.intersects(pb)) continue;
+    double dg = std::numeric_limits<double>::infinity();
+    bool clipped = true;
+    for (Storage& o : g.outside) {
+      if (!o.poly->bounds().intersects(pb)) continue;
+      const geo::ClipStatus st =
+          geo::intersect_polytopes(piece, *o.poly, scratch, *guard_clip.poly);
+      if (st == geo::ClipStatus::kEmpty) continue;
+      if (st == geo::ClipStatus::kInvalidInput || guard_clip.poly->empty()) {
+        clipped = false;  // cannot happen for valid pieces; if it does, the whole piece counts
+        break;
+      }
+      const geo::Polytope* one[] = {guard_clip.poly.get()};
+      const pipeline::ZoneDistance zo = pipeline::minimum_distance(*zone, one);
+      const double dz = zo.valid ? zo.distance : 0.0;
+      if (dz < dg) {
+        dg = dz;
+        z = zo;
+        *guard_best.poly = *guard_clip.poly;
+      }
+    }
+    if (!clipped) {
+      z = zd;
+      report.degraded = true;
+      break;
+    }
+    if (dg == std::numeric_limits<double>::infinity()) {
+      ++n.guarded;  // wholly inside the guard: nobody can be there
+      return;
+    }
+    d = dg;
+    counted = guard_best.poly.get();
+    break;
+  }
+  if (d >= best) return;
   ++n.unknown_pieces;
   best = d;
   best_found = true;
   best_unseen = unseen_only;
-  best_robot = zd.robot_point;
-  best_object = zd.object_point;
-  *best_piece.poly = piece;
+  best_robot = z.robot_point;
+  best_object = z.object_point;
+  *best_piece.poly = *counted;
   for (std::size_t k = 0; k < used; ++k)
     best_tuple[order[k]] = tuple[k]->index;
 }

@@ -37,6 +37,7 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "gateway/fusion/occupancy.hpp"
 #include "shared/geometry/polytope.hpp"
@@ -55,7 +56,13 @@ struct FusionConfig {
   std::size_t max_fused_planes = 128;       // planes of a (partial) fused piece (more: its box)
   std::size_t max_fused_pieces = 20000;     // non-empty intersections per cycle and search pass
   bool measure_shadow_volume = true;        // step 3
+  // Guarded volumes (FUSION.md): boxes the integrator has closed to people by fixed guarding (a
+  // pedestal, a fence around the robot's base). Unknown fused space inside one does not count
+  // for the fused distance. Finite, non-empty, meeting the monitored volume; at most
+  // kMaxGuardedVolumes.
+  std::vector<geo::Aabb> guarded_volumes;
 };
+inline constexpr std::size_t kMaxGuardedVolumes = 8;
 
 struct FusionInput {
   std::span<const CameraOccupancy> occupancies;  // at most one per camera id
@@ -117,6 +124,7 @@ struct FusionCounters {
   std::uint64_t unknown_pieces = 0;    // complete tuples classified unknown (not pruned)
   std::uint64_t robot_pieces = 0;      // complete tuples suppressed as robot (search pass)
   std::uint64_t detached_shadow = 0;   // robot-kind tuples too far from the zone: unknown
+  std::uint64_t guarded = 0;           // unknown tuples wholly inside a guarded volume
 };
 
 enum class Source : std::uint8_t { kNone, kFused, kLevel5 };

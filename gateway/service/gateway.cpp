@@ -88,6 +88,8 @@ Gateway::Gateway(const GatewayConfig& config, hal::CanTransport& controller, hal
   fc.monitored_volume = config.workcell.monitored_volume;
   fc.human_speed_mps = config.ssm.human_speed_mps;
   fc.max_cameras = std::max<std::size_t>(1, config.cameras.size());
+  static_assert(cam::kMaxGuardedVolumes <= fusion::kMaxGuardedVolumes);
+  fc.guarded_volumes = config.workcell.guarded_volumes;
   fusion_ = std::make_unique<fusion::Fusion>(fc);
 }
 

@@ -352,18 +352,36 @@ CameraFile parse_root(const YamlNode& root, const std::string& directory) {
 
 }  // namespace
 
-Workcell parse_workcell(const YamlNode& n, const std::string& directory) {
-  n.expect_keys({"monitored_volume", "robot_urdf", "robot_base"});
-  Workcell w;
-  const YamlNode mv = n.get("monitored_volume");
-  mv.expect_keys({"min", "max"});
-  w.monitored_volume.min = mv.get("min").as_vec3(kCoordinate);
-  w.monitored_volume.max = mv.get("max").as_vec3(kCoordinate);
+namespace {
+
+// {min: [x, y, z], max: [x, y, z]} in metres with max > min on every axis.
+geo::Aabb parse_box(const YamlNode& n) {
+  n.expect_keys({"min", "max"});
+  geo::Aabb b;
+  b.min = n.get("min").as_vec3(kCoordinate);
+  b.max = n.get("max").as_vec3(kCoordinate);
   for (int i = 0; i < 3; ++i) {
-    if (!(w.monitored_volume.max[i] > w.monitored_volume.min[i])) {
-      mv.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
-                                fmt(w.monitored_volume.max[i]) + " <= min " +
-                                fmt(w.monitored_volume.min[i]) + ")");
+    if (!(b.max[i] > b.min[i])) {
+      n.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
+                               fmt(b.max[i]) + " <= min " + fmt(b.min[i]) + ")");
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+Workcell parse_workcell(const YamlNode& n, const std::string& directory) {
+  n.expect_keys({"monitored_volume", "robot_urdf", "robot_base", "guarded_volumes"});
+  Workcell w;
+  w.monitored_volume = parse_box(n.get("monitored_volume"));
+  if (const auto list = n.find("guarded_volumes")) {
+    for (const YamlNode& item : list->items(0, kMaxGuardedVolumes)) {
+      const geo::Aabb g = parse_box(item);
+      const geo::Aabb& m = w.monitored_volume;
+      if (!((g.min.array() >= m.min.array()).all() && (g.max.array() <= m.max.array()).all()))
+        item.fail("must lie inside the monitored volume");
+      w.guarded_volumes.push_back(g);
     }
   }
   const YamlNode urdf = n.get("robot_urdf");

@@ -58,8 +58,12 @@ TEST(FusionAllocations, RunAllocatesNothing) {
   FusionConfig small = cfg;
   small.max_fused_pieces = 5;
   Fusion tight(small);
+  FusionConfig guarded_cfg = cfg;  // the guarded-volume clipping too
+  guarded_cfg.guarded_volumes.push_back(test::box({-1, -1, 0}, {1, 1, 1.5}));
+  Fusion guarded(guarded_cfg);
   f.run(in);  // first cycle outside the scope too: nothing lazy may remain
   tight.run(in);
+  guarded.run(in);
   const vigil::test::AllocationScope scope;
   for (int i = 0; i < 5; ++i) {
     const FusionReport& r = f.run(in);
@@ -67,6 +71,9 @@ TEST(FusionAllocations, RunAllocatesNothing) {
     ASSERT_EQ(r.fused_cameras, 4);
     const FusionReport& t = tight.run(in);
     ASSERT_TRUE(t.overflow);
+    const FusionReport& g = guarded.run(in);
+    ASSERT_EQ(g.fused_cameras, 4);
+    ASSERT_GT(g.fused_distance, r.fused_distance);  // the guard mattered: its clipping ran
   }
   EXPECT_EQ(scope.count(), 0);
 }

@@ -28,8 +28,10 @@ struct Oracle {
 };
 
 // Brute force over all tuples with the rule of FUSION.md (the specification).
+// With a guard (a guarded volume): an unknown tuple counts by its part outside the guard, the
+// union of its meets with the six boxes of the monitored volume beyond each face of the guard.
 Oracle brute_force(const std::vector<TestCamera>& cams, const geo::Aabb& monitored,
-                   const geo::Vec3& c, double r, double contact) {
+                   const geo::Vec3& c, double r, double contact, const geo::Aabb* guard = nullptr) {
   Oracle o;
   std::vector<std::size_t> idx(cams.size(), 0);
   for (;;) {
@@ -46,9 +48,24 @@ Oracle brute_force(const std::vector<TestCamera>& cams, const geo::Aabb& monitor
       const double d = test::sphere_box_distance(c, r, b);
       if (shadow && !unknown && d <= contact) {
         o.shadow_volume += test::box_volume(b);
-      } else if (d < o.distance) {
-        o.distance = d;
-        o.unseen_only = unseen_only;
+      } else {
+        double dg = d;
+        if (guard != nullptr && test::solid(test::meet(b, *guard))) {
+          dg = kInf;
+          for (int axis = 0; axis < 3; ++axis) {
+            for (int side = 0; side < 2; ++side) {
+              geo::Aabb beyond = monitored;
+              if (side == 0) beyond.max[axis] = guard->min[axis];
+              if (side == 1) beyond.min[axis] = guard->max[axis];
+              const geo::Aabb part = test::meet(b, beyond);
+              if (test::solid(part)) dg = std::min(dg, test::sphere_box_distance(c, r, part));
+            }
+          }
+        }
+        if (dg < o.distance) {
+          o.distance = dg;
+          o.unseen_only = unseen_only;
+        }
       }
     }
     std::size_t k = 0;
@@ -106,13 +123,17 @@ TEST(Fusion, TwoCamerasKnownBoxes) {
   EXPECT_NEAR(geo::volume(*r.closest_piece), 0.5 * 0.5 * 1.0, 1e-9);
 }
 
-TEST(Fusion, RandomBoxesMatchBruteForce) {
+// Random boxes of 1..4 cameras against the brute force, optionally with a guarded volume.
+void random_boxes_match_brute_force(const geo::Aabb* guard) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-2.8, 2.8), uz(-0.3, 3.2), size(0.2, 1.6);
   std::uniform_int_distribution<int> kind(0, 2);
   FusionConfig cfg = test::test_config();
   cfg.shadow_contact_m = 0.05;
+  if (guard != nullptr) cfg.guarded_volumes.push_back(*guard);
   Fusion f(cfg);
+  std::uint64_t guarded = 0;
+  int changed = 0;
   int finite = 0, robot_volume_cases = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const std::size_t ncam = 1 + static_cast<std::size_t>(trial % 4);
@@ -134,10 +155,16 @@ TEST(Fusion, RandomBoxesMatchBruteForce) {
       cam.add(box(lo, hi), PieceKind::kRobotShadow);
     }
     const pipeline::SafetyZone zone = test::sphere_zone(c, radius);
-    const Oracle o = brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m);
+    const Oracle o =
+        brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m, guard);
     const auto occ = occupancies(cams);
     const FusionReport& r = f.run(input_for(occ, zone));
     ASSERT_FALSE(r.overflow) << trial;
+    guarded += r.counters.guarded;
+    if (guard != nullptr) {  // the guard matters in some trials (else the test proves little)
+      const Oracle open = brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m);
+      changed += o.distance > open.distance + 1e-9;
+    }
     if (std::isinf(o.distance)) {
       EXPECT_TRUE(std::isinf(r.distance)) << trial;
     } else {
@@ -153,8 +180,56 @@ TEST(Fusion, RandomBoxesMatchBruteForce) {
   }
   EXPECT_GT(finite, 30);
   EXPECT_GT(robot_volume_cases, 5);
-  std::printf("random boxes: %d of 60 trials with a finite distance, %d with fused shadow\n",
-              finite, robot_volume_cases);
+  if (guard != nullptr) {
+    EXPECT_GT(guarded, 0u) << "no tuple lay wholly inside the guard";
+    EXPECT_GT(changed, 5) << "the guard changed too few distances";
+  }
+  std::printf(
+      "random boxes%s: %d of 60 trials with a finite distance, %d with fused shadow, "
+      "%llu tuples inside the guard, %d distances larger for it\n",
+      guard != nullptr ? " with a guard" : "", finite, robot_volume_cases,
+      static_cast<unsigned long long>(guarded), changed);
+}
+
+TEST(Fusion, RandomBoxesMatchBruteForce) {
+  random_boxes_match_brute_force(nullptr);
+}
+
+// A guarded volume round the robot's base (as in a cell whose robot stands on a guarded
+// pedestal): the fused distance is that of the unknown space outside it.
+TEST(Fusion, RandomBoxesWithAGuardedVolumeMatchBruteForce) {
+  const geo::Aabb guard = box({-1, -1, 0}, {1, 1, 1.5});
+  random_boxes_match_brute_force(&guard);
+}
+
+// Closed forms: a floor slab round the base, a guard over the base's part of it.
+TEST(Fusion, GuardedVolumeLeavesOnlyTheUnknownSpaceOutsideIt) {
+  const geo::Vec3 c(0, 0, 1.2);
+  const pipeline::SafetyZone zone = test::sphere_zone(c, 0.3);
+  std::vector<TestCamera> cams(1);
+  cams[0].id = 1;
+  cams[0].add(box({-1, -1, 0}, {1, 1, 0.4}), PieceKind::kUnknown);
+  const auto occ = occupancies(cams);
+  FusionConfig cfg = test::test_config();
+  Fusion open(cfg);
+  EXPECT_NEAR(open.run(input_for(occ, zone)).distance, 1.2 - 0.4 - 0.3, 1e-9);
+  cfg.guarded_volumes.push_back(box({-0.5, -0.5, 0}, {0.5, 0.5, 0.6}));
+  Fusion guarded(cfg);
+  const FusionReport& r = guarded.run(input_for(occ, zone));
+  // Nearest outside the guard: (0.5, 0, 0.4) or its symmetric points.
+  EXPECT_NEAR(r.distance, std::sqrt(0.5 * 0.5 + 0.8 * 0.8) - 0.3, 1e-9);
+  EXPECT_NEAR(std::max(std::abs(r.object_point.x()), std::abs(r.object_point.y())), 0.5, 1e-6);
+  ASSERT_NE(r.closest_piece, nullptr);
+  EXPECT_LE(geo::volume(*r.closest_piece), 0.5 * 2 * 0.4 + 1e-9);  // one slab beyond a face
+
+  // A piece wholly inside the guard counts for nothing.
+  std::vector<TestCamera> inside(1);
+  inside[0].id = 1;
+  inside[0].add(box({-0.4, -0.4, 0}, {0.4, 0.4, 0.3}), PieceKind::kUnknown);
+  const auto occ2 = occupancies(inside);
+  const FusionReport& r2 = guarded.run(input_for(occ2, zone));
+  EXPECT_TRUE(std::isinf(r2.distance));
+  EXPECT_EQ(r2.counters.guarded, 1u);
 }
 
 const char* kind_name(PieceKind k) {
@@ -540,6 +615,15 @@ TEST(Fusion, RejectsBadConfiguration) {
   EXPECT_THROW(Fusion{c}, std::invalid_argument);
   c = test::test_config();
   c.max_fused_pieces = 0;
+  EXPECT_THROW(Fusion{c}, std::invalid_argument);
+  for (const geo::Aabb& g :
+       {geo::Aabb{}, box({0, 0, 0}, {1, 1, kInf}), box({5, 5, 5}, {6, 6, 6})}) {
+    c = test::test_config();
+    c.guarded_volumes.push_back(g);
+    EXPECT_THROW(Fusion{c}, std::invalid_argument);
+  }
+  c = test::test_config();
+  c.guarded_volumes.assign(kMaxGuardedVolumes + 1, box({0, 0, 0}, {1, 1, 1}));
   EXPECT_THROW(Fusion{c}, std::invalid_argument);
 }
 

@@ -54,6 +54,23 @@ TEST(GatewayConfig, ReadsTheExample) {
   EXPECT_DOUBLE_EQ(g.fail_safe.recovery_s, 1.0);
   EXPECT_DOUBLE_EQ(g.ssm.max_tool_speed_mps, 2.0);
   EXPECT_GT(g.workcell.monitored_volume.max.z(), 2.9);
+  EXPECT_TRUE(g.workcell.guarded_volumes.empty());  // optional
+}
+
+// Guarded volumes (gateway/fusion/FUSION.md) are read with the workcell, checked against it.
+TEST(GatewayConfig, GuardedVolumes) {
+  const std::string base = "robot_base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]";
+  const std::string guarded = replace(
+      good_text(), base,
+      base + "\n  guarded_volumes:\n    - {min: [-0.45, -0.35, 0], max: [0.35, 0.35, 0.45]}");
+  const GatewayConfig g = parse_gateway_config(guarded, "gw.yaml", kDir);
+  ASSERT_EQ(g.workcell.guarded_volumes.size(), 1u);
+  EXPECT_DOUBLE_EQ(g.workcell.guarded_volumes[0].max.z(), 0.45);
+  EXPECT_NE(
+      error_of(replace(guarded, "0.45]}", "3.5]}"))
+          .find("gw.yaml:10: workcell.guarded_volumes[0]: must lie inside the monitored volume"),
+      std::string::npos)
+      << error_of(replace(guarded, "0.45]}", "3.5]}"));
 }
 
 TEST(GatewayConfig, ErrorsNameFileLineKeyAndReason) {

@@ -250,6 +250,47 @@ workcell:
                              ": node_id: must be in [1, 65534], got 0");
 }
 
+// Guarded volumes (fixed guarding the fusion does not count as unknown): optional boxes inside
+// the monitored volume; every bad one is named with its line.
+TEST(CameraFile, WorkcellGuardedVolumes) {
+  const std::string text = kLive + R"yaml(workcell:
+  monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}
+  robot_urdf: ../shared/robot/urdf/staubli_rx160.urdf
+  guarded_volumes:
+    - {min: [-0.5, -0.5, 0], max: [0.5, 0.5, 0.4]}
+    - {min: [1, 1, 0], max: [2, 2, 1]}
+)yaml";
+  const std::string dir = std::string(VIGIL_SOURCE_DIR) + "/boards";
+  const CameraFile c = parse_camera_file(text, "cams/cam7.yaml", dir);
+  ASSERT_TRUE(c.workcell);
+  ASSERT_EQ(c.workcell->guarded_volumes.size(), 2u);
+  EXPECT_EQ(c.workcell->guarded_volumes[0].min, geo::Vec3(-0.5, -0.5, 0));
+  EXPECT_EQ(c.workcell->guarded_volumes[1].max, geo::Vec3(2, 2, 1));
+  auto error = [&](const std::string& t) {
+    try {
+      parse_camera_file(t, "cams/cam7.yaml", dir);
+    } catch (const config::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  const std::string outside = with(text, "max: [2, 2, 1]", "max: [2.5, 2, 1]");
+  EXPECT_EQ(error(outside), "cams/cam7.yaml:" + std::to_string(line_of(outside, "[2.5, 2, 1]")) +
+                                ": workcell.guarded_volumes[1]: must lie inside the monitored "
+                                "volume");
+  const std::string flat = with(text, "max: [0.5, 0.5, 0.4]", "max: [0.5, -0.5, 0.4]");
+  EXPECT_EQ(error(flat), "cams/cam7.yaml:" + std::to_string(line_of(flat, "[0.5, -0.5, 0.4]")) +
+                             ": workcell.guarded_volumes[0].max: must exceed min on every axis "
+                             "(y: max -0.5 <= min -0.5)");
+  const std::string key = with(text, "{min: [1, 1, 0],", "{mn: [1, 1, 0],");
+  EXPECT_NE(error(key).find("workcell.guarded_volumes[1]"), std::string::npos) << error(key);
+  std::string many = text;
+  for (int i = 0; i < 7; ++i)
+    many += "    - {min: [1, 1, 0], max: [2, 2, 1]}\n";
+  EXPECT_NE(error(many).find("workcell.guarded_volumes"), std::string::npos) << error(many);
+  EXPECT_NE(error(many), "(loaded)");
+}
+
 TEST(CameraFile, MissingFileIsNamed) {
   try {
     load_camera_file("/nonexistent/rec/pmd1/camera.yaml");
