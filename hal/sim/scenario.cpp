@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 
 #include "shared/camera/distortion.hpp"
 #include "shared/config/yaml_reader.hpp"
@@ -62,15 +63,7 @@ Material rgb(double r, double g, double b, float reflectivity, bool textured = f
 
 geo::Aabb parse_min_max(const YamlNode& n) {
   geo::Aabb box;
-  box.min = n.get("min").as_vec3(kCoordinate);
-  box.max = n.get("max").as_vec3(kCoordinate);
-  for (int i = 0; i < 3; ++i) {
-    if (!(box.max[i] > box.min[i])) {
-      n.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
-                               config::format_number(box.max[i]) + " <= min " +
-                               config::format_number(box.min[i]) + ")");
-    }
-  }
+  std::tie(box.min, box.max) = n.as_min_max(kCoordinate);
   return box;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 
 #include "shared/camera/distortion.hpp"
 
@@ -358,14 +359,7 @@ namespace {
 geo::Aabb parse_box(const YamlNode& n) {
   n.expect_keys({"min", "max"});
   geo::Aabb b;
-  b.min = n.get("min").as_vec3(kCoordinate);
-  b.max = n.get("max").as_vec3(kCoordinate);
-  for (int i = 0; i < 3; ++i) {
-    if (!(b.max[i] > b.min[i])) {
-      n.fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
-                               fmt(b.max[i]) + " <= min " + fmt(b.min[i]) + ")");
-    }
-  }
+  std::tie(b.min, b.max) = n.as_min_max(kCoordinate);
   return b;
 }
 

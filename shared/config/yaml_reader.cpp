@@ -402,6 +402,18 @@ Eigen::Vector3d YamlNode::as_vec3(const Range& range) const {
   return v;
 }
 
+std::pair<Eigen::Vector3d, Eigen::Vector3d> YamlNode::as_min_max(const Range& range) const {
+  const Eigen::Vector3d min = get("min").as_vec3(range);
+  const Eigen::Vector3d max = get("max").as_vec3(range);
+  for (int i = 0; i < 3; ++i) {
+    if (!(max[i] > min[i])) {
+      fail_member("max", std::string("must exceed min on every axis (") + "xyz"[i] + ": max " +
+                             format_number(max[i]) + " <= min " + format_number(min[i]) + ")");
+    }
+  }
+  return {min, max};
+}
+
 double YamlNode::number_or(std::string_view key, double fallback, const Range& range) const {
   const auto n = find(key);
   return n ? n->as_number(range) : fallback;

@@ -111,6 +111,9 @@ class YamlNode {
   void as_numbers(std::span<double> out, const Range& range = {}) const;
   std::vector<double> as_numbers(std::size_t count, const Range& range = {}) const;
   Eigen::Vector3d as_vec3(const Range& range = {}) const;
+  // The members min and max of this mapping (a box), each a vec3 within range, with max > min on
+  // every axis (else an error at max naming the axis). Other members are the caller's business.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> as_min_max(const Range& range = {}) const;
 
   // Shorthands for optional numeric/boolean members.
   double number_or(std::string_view key, double fallback, const Range& range = {}) const;
