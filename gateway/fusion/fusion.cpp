@@ -30,6 +30,8 @@ const char* to_string(CameraUse use) {
       return "excluded (too many pieces)";
     case CameraUse::kDuplicate:
       return "ignored (duplicate camera id)";
+    case CameraUse::kAbsent:
+      return "absent (not given to the fusion this cycle: silent, waiting or unusable)";
     case CameraUse::kOverCapacity:
       return "ignored (more cameras than max_cameras)";
   }
@@ -162,6 +164,12 @@ bool earlier_distance(std::span<const CameraDistance> d, std::size_t i) {
 
 constexpr double kContainTol = 1e-6;  // metres: numerical slack of point-in-piece tests
 
+// Planes of a leaf piece (fused, or one camera's grown piece) clipped by a box beyond a face of
+// a guard.
+std::size_t guard_planes(const FusionConfig& c) {
+  return std::max(c.max_fused_planes, c.max_piece_planes + 6) + 6;
+}
+
 }  // namespace
 
 struct Fusion::Impl {
@@ -174,6 +182,9 @@ struct Fusion::Impl {
   // Step 2, depth-first from camera order[k].
   void search(std::size_t k, const geo::Polytope* node, const geo::Aabb& nb);
   void leaf(const geo::Polytope& piece, const pipeline::ZoneDistance& zd, double d);
+  // The bound of the partial tuple of the first k cameras becomes the best (budget exhausted,
+  // failed clip): its cameras name their pieces, the others none.
+  void take_partial(std::size_t k);
   // Step 3.
   void shadow(std::size_t k, const geo::Polytope* node, const geo::Aabb& nb, bool any_shadow);
   // Principle-2 tests for C.c.
@@ -221,8 +232,8 @@ Fusion::Impl::Impl(const FusionConfig& c)
               c.max_fused_planes + c.max_piece_planes + 12),
       plane_buffer(c.max_piece_planes),
       best_piece(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
-      guard_clip(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
-      guard_best(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8) {
+      guard_clip(guard_planes(c), 2 * guard_planes(c) + 8),
+      guard_best(guard_planes(c), 2 * guard_planes(c) + 8) {
   for (const geo::Aabb& g : c.guarded_volumes) {
     Guard& gd = guards.emplace_back();
     gd.box = g;
@@ -234,7 +245,8 @@ Fusion::Impl::Impl(const FusionConfig& c)
         } else {
           o.min[axis] = std::max(o.min[axis], g.max[axis]);
         }
-        if (o.empty()) continue;  // the guard reaches the boundary of M on this side
+        // The guard reaches the boundary of M on this side: nothing (or a flat box) beyond it.
+        if ((o.max.array() <= o.min.array()).any()) continue;
         gd.outside.emplace_back(6, 8);
         gd.outside.back().poly->set_aabb(o);
       }
@@ -271,8 +283,8 @@ Fusion::Fusion(const FusionConfig& config) {
     bad("human_speed_mps must be finite and >= 0");
   if (!std::isfinite(config.shadow_contact_m) || config.shadow_contact_m < 0.0)
     bad("shadow_contact_m must be finite and >= 0");
-  if (config.guarded_volumes.size() > kMaxGuardedVolumes)
-    bad("too many guarded_volumes (kMaxGuardedVolumes)");
+  static_assert(kMaxGuardedVolumes == 8, "the message below names it");
+  if (config.guarded_volumes.size() > kMaxGuardedVolumes) bad("more than 8 guarded_volumes");
   for (const geo::Aabb& g : config.guarded_volumes) {
     if (g.empty() || !finite_box(g) || !config.monitored_volume.intersects(g))
       bad("guarded_volumes must be finite, non-empty boxes that meet the monitored volume");
@@ -357,13 +369,7 @@ void Fusion::Impl::search(std::size_t k, const geo::Polytope* node, const geo::A
       if (budget_used >= cfg.max_fused_pieces) {
         // Out of budget: what is left of this subtree is no closer than its root.
         report.fused_budget_exhausted = true;
-        if (level_distance[k - 1] < best) {
-          best = level_distance[k - 1];
-          best_robot = level_robot_point[k - 1];
-          best_object = level_object_point[k - 1];
-          best_found = true;
-          best_unseen = false;
-        }
+        if (level_distance[k - 1] < best) take_partial(k);
         return;
       }
       ++n.clips;
@@ -376,13 +382,7 @@ void Fusion::Impl::search(std::size_t k, const geo::Polytope* node, const geo::A
       if (st == geo::ClipStatus::kInvalidInput || stack[k].poly->empty()) {
         // Cannot happen for valid pieces; if it does, the subtree's root bound is all we know.
         report.degraded = true;
-        if (level_distance[k - 1] < best) {
-          best = level_distance[k - 1];
-          best_robot = level_robot_point[k - 1];
-          best_object = level_object_point[k - 1];
-          best_found = true;
-          best_unseen = false;
-        }
+        if (level_distance[k - 1] < best) take_partial(k);
         continue;
       }
       cur = stack[k].poly.get();
@@ -412,6 +412,17 @@ void Fusion::Impl::search(std::size_t k, const geo::Polytope* node, const geo::A
   }
 }
 
+void Fusion::Impl::take_partial(std::size_t k) {
+  best = level_distance[k - 1];
+  best_robot = level_robot_point[k - 1];
+  best_object = level_object_point[k - 1];
+  best_found = true;
+  best_unseen = false;
+  best_piece.poly->clear();
+  for (std::size_t j = 0; j < used; ++j)
+    best_tuple[order[j]] = j < k ? tuple[j]->index : -1;
+}
+
 void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance& zd, double d) {
   FusionCounters& n = report.counters;
   bool shadow = false, unseen_only = true, unknown = false;
@@ -434,17 +445,32 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
   const geo::Aabb pb = piece.bounds();
   for (Guard& g : guards) {
     if (!g.box.intersects(pb)) continue;
+    if (inside(pb, g.box)) {
+      ++n.guarded;  // wholly inside the guard (exact: a polytope is inside a box iff its box is)
+      return;
+    }
     double dg = std::numeric_limits<double>::infinity();
     bool clipped = true;
     for (Storage& o : g.outside) {
       if (!o.poly->bounds().intersects(pb)) continue;
+      ++n.clips;
+      ++budget_used;  // the guard's clips count like the search's
       const geo::ClipStatus st =
           geo::intersect_polytopes(piece, *o.poly, scratch, *guard_clip.poly);
-      if (st == geo::ClipStatus::kEmpty) continue;
-      if (st == geo::ClipStatus::kInvalidInput || guard_clip.poly->empty()) {
-        clipped = false;  // cannot happen for valid pieces; if it does, the whole piece counts
-        break;
+      if (st == geo::ClipStatus::kEmpty) {
+        ++n.clips_empty;
+        continue;
       }
+      if (st != geo::ClipStatus::kNonEmpty || guard_clip.poly->empty()) {
+        // Overflow gives a bounding box (a superset: sound); invalid cannot happen for valid
+        // pieces, and then the whole piece counts. Either way: flagged.
+        report.degraded = true;
+        if (st == geo::ClipStatus::kInvalidInput || guard_clip.poly->empty()) {
+          clipped = false;
+          break;
+        }
+      }
+      ++n.distance_queries;
       const geo::Polytope* one[] = {guard_clip.poly.get()};
       const pipeline::ZoneDistance zo = pipeline::minimum_distance(*zone, one);
       const double dz = zo.valid ? zo.distance : 0.0;
@@ -454,14 +480,11 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
         *guard_best.poly = *guard_clip.poly;
       }
     }
-    if (!clipped) {
+    // Every part outside the guard empty yet the piece not inside it: a flat piece on the
+    // guard's boundary, or a failed clip. The whole piece counts.
+    if (!clipped || dg == std::numeric_limits<double>::infinity()) {
       z = zd;
-      report.degraded = true;
       break;
-    }
-    if (dg == std::numeric_limits<double>::infinity()) {
-      ++n.guarded;  // wholly inside the guard: nobody can be there
-      return;
     }
     d = dg;
     counted = guard_best.poly.get();

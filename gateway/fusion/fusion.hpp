@@ -56,9 +56,9 @@ struct FusionConfig {
   std::size_t max_fused_planes = 128;       // planes of a (partial) fused piece (more: its box)
   std::size_t max_fused_pieces = 20000;     // non-empty intersections per cycle and search pass
   bool measure_shadow_volume = true;        // step 3
-  // Guarded volumes (FUSION.md): boxes the integrator has closed to people by fixed guarding (a
-  // pedestal, a fence around the robot's base). Unknown fused space inside one does not count
-  // for the fused distance. Finite, non-empty, meeting the monitored volume; at most
+  // Guarded volumes (FUSION.md): boxes no part of a person can enter (a solid pedestal, a space
+  // enclosed with ISO 13857 reach distances). Unknown fused space inside one does not count for
+  // the fused distance. Finite, non-empty, meeting the monitored volume; at most
   // kMaxGuardedVolumes.
   std::vector<geo::Aabb> guarded_volumes;
 };
@@ -85,6 +85,7 @@ enum class CameraUse : std::uint8_t {
   kOverflow,      // more pieces than max_pieces_per_camera: left out of the intersection
   kDuplicate,     // a second occupancy or distance with the same camera id: ignored
   kOverCapacity,  // more cameras than max_cameras: ignored
+  kAbsent,        // not in this cycle's input (the caller had nothing usable from it)
 };
 const char* to_string(CameraUse use);
 

@@ -296,7 +296,7 @@ const CycleReport& Gateway::cycle() {
   r.fusion = &fr;
   // A camera the fusion was not given this cycle (silent, nothing usable) was not used.
   for (CameraCycleStatus& st : status_) {
-    st.use = fusion::CameraUse::kInvalid;
+    st.use = fusion::CameraUse::kAbsent;
     st.has_closest = false;
   }
   for (const fusion::CameraReport& c : fr.cameras) {

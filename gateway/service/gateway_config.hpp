@@ -11,7 +11,7 @@
 //     monitored_volume: {min: [-3, -3, 0], max: [3, 3, 2.5]}
 //     robot_urdf: ../shared/robot/urdf/staubli_rx160.urdf
 //     robot_base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
-//     guarded_volumes:            # optional: boxes closed to people by fixed guarding (a
+//     guarded_volumes:            # optional: boxes no part of a person can enter (a solid
 //       - {min: [-0.6, -0.6, 0], max: [0.6, 0.6, 0.5]}   # pedestal); FUSION.md
 //   camera_board: ../boards/sim-host/board.yaml   # the cameras' board: capacities, datagram size
 //   cameras:                      # camera files: calibration, node id, type, frame rate, level

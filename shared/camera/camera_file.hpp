@@ -62,10 +62,10 @@ struct Workcell {
   geo::Aabb monitored_volume;                    // surveilled box, world frame (max > min)
   std::string robot_urdf;                        // resolved against the camera file's folder
   geo::Pose robot_base = geo::Pose::Identity();  // URDF root link -> world (rigid)
-  // Optional: boxes closed to people by fixed guarding (a pedestal, a fence round the robot's
-  // base), inside the monitored volume, at most kMaxGuardedVolumes. The gateway's fusion does
-  // not count unknown space inside them (gateway/fusion/FUSION.md); level-5 cameras ignore them
-  // (their distance is then the smaller one: conservative).
+  // Optional: boxes no part of a person can enter (a solid pedestal, a space enclosed with ISO
+  // 13857 reach distances), inside the monitored volume, at most kMaxGuardedVolumes. The gateway's
+  // fusion does not count unknown space inside them (gateway/fusion/FUSION.md); level-5 cameras
+  // ignore them (their distance is then the smaller one: conservative).
   std::vector<geo::Aabb> guarded_volumes;
 };
 inline constexpr std::size_t kMaxGuardedVolumes = 8;

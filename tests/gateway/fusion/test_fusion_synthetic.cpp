@@ -230,6 +230,16 @@ TEST(Fusion, GuardedVolumeLeavesOnlyTheUnknownSpaceOutsideIt) {
   const FusionReport& r2 = guarded.run(input_for(occ2, zone));
   EXPECT_TRUE(std::isinf(r2.distance));
   EXPECT_EQ(r2.counters.guarded, 1u);
+
+  // A piece that touches the guard on a face only counts whole.
+  std::vector<TestCamera> touching(1);
+  touching[0].id = 1;
+  touching[0].add(box({0.5, -0.2, 0.2}, {0.9, 0.2, 0.3}), PieceKind::kUnknown);
+  const auto occ3 = occupancies(touching);
+  const FusionReport& r3 = guarded.run(input_for(occ3, zone));
+  EXPECT_NEAR(r3.distance, std::sqrt(0.5 * 0.5 + 0.9 * 0.9) - 0.3, 1e-9);
+  EXPECT_EQ(r3.counters.guarded, 0u);
+  EXPECT_FALSE(r3.degraded);
 }
 
 const char* kind_name(PieceKind k) {
@@ -593,6 +603,21 @@ TEST(Fusion, OverflowIsConservativeAndFlagged) {
     }
     EXPECT_EQ(r.overflow, r.fused_budget_exhausted);
     EXPECT_LE(r.distance, o.distance + 1e-9) << budget;
+    // The bound of a partial tuple may be the result: the cameras searched so far name their
+    // pieces (at least one), the others none, and every name is one of the camera's pieces.
+    int named = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const CameraReport& rep = r.cameras[k];
+      if (!rep.has_closest) continue;
+      ++named;
+      ASSERT_GE(rep.closest_piece, 0);
+      ASSERT_LT(rep.closest_piece, 20);
+      EXPECT_EQ(rep.closest_kind, PieceKind::kUnknown);
+    }
+    EXPECT_GE(named, 1) << budget;
+    if (!r.fused_budget_exhausted) {
+      EXPECT_EQ(named, 3) << budget;
+    }
     std::printf("budget %zu: exhausted %d, distance %.4f (exact %.4f), %llu clips\n", budget,
                 r.fused_budget_exhausted ? 1 : 0, r.distance, o.distance,
                 static_cast<unsigned long long>(r.counters.clips));

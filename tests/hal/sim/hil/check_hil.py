@@ -101,8 +101,9 @@ KINDS = {"unknown", "unseen", "robot_shadow", None}
 
 
 def check_closest_kinds(cycles, fails):
-    """Every camera says what it has at the closest point: a fused cycle with a distance names
-    a kind for every camera in the fused group (the closest tuple has one piece per camera)."""
+    """Every camera says what it has at the closest point: in a fused cycle with a distance the
+    closest tuple has one piece per camera, or (search budget exhausted) a partial tuple of the
+    first cameras searched, so at least one fused camera names a kind."""
     counts = {}
     for c in cycles:
         fused = [k for k in c["cameras"] if k["use"] == "fused"]
@@ -110,9 +111,8 @@ def check_closest_kinds(cycles, fails):
             if k.get("closest", "missing") not in KINDS:
                 fails.append(f"cycle {c['cycle']}: camera {k['id']} closest {k.get('closest')!r}")
         if c["source"] == "fused" and c["distance_m"] is not None:
-            for k in fused:
-                if k["closest"] is None:
-                    fails.append(f"cycle {c['cycle']}: fused camera {k['id']} names no closest")
+            if fused and all(k["closest"] is None for k in fused):
+                fails.append(f"cycle {c['cycle']}: no fused camera names its closest piece")
             key = " + ".join(f"{k['id']}:{k['closest']}" for k in fused)
             counts[key] = counts.get(key, 0) + 1
     for key, n in sorted(counts.items(), key=lambda kv: -kv[1])[:5]:
