@@ -128,6 +128,17 @@ std::string error_of(const std::string& text) {
   return {};
 }
 
+// The message for `text` read as cams/cam7.yaml with relative paths from `dir`; "(loaded)"
+// when it loads.
+std::string cam7_error(const std::string& text, const std::string& dir) {
+  try {
+    parse_camera_file(text, "cams/cam7.yaml", dir);
+  } catch (const config::Error& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
 // "rec/pmd1/camera.yaml:<line of marker>: <rest>"
 std::string at_line(const std::string& text, const std::string& marker, const std::string& rest) {
   return "rec/pmd1/camera.yaml:" + std::to_string(line_of(text, marker)) + ": " + rest;
@@ -225,14 +236,7 @@ workcell:
   EXPECT_EQ(bare.node_id, 1);
   EXPECT_FALSE(bare.workcell);
 
-  auto error = [&](const std::string& t) {
-    try {
-      parse_camera_file(t, "cams/cam7.yaml", dir);
-    } catch (const config::Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(loaded)");
-  };
+  auto error = [&](const std::string& t) { return cam7_error(t, dir); };
   const std::string missing = with(text, "staubli_rx160.urdf", "nope.urdf");
   EXPECT_EQ(error(missing), "cams/cam7.yaml:" + std::to_string(line_of(missing, "robot_urdf")) +
                                 ": workcell.robot_urdf: URDF file not found: " +
@@ -266,14 +270,7 @@ TEST(CameraFile, WorkcellGuardedVolumes) {
   ASSERT_EQ(c.workcell->guarded_volumes.size(), 2u);
   EXPECT_EQ(c.workcell->guarded_volumes[0].min, geo::Vec3(-0.5, -0.5, 0));
   EXPECT_EQ(c.workcell->guarded_volumes[1].max, geo::Vec3(2, 2, 1));
-  auto error = [&](const std::string& t) {
-    try {
-      parse_camera_file(t, "cams/cam7.yaml", dir);
-    } catch (const config::Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("(loaded)");
-  };
+  auto error = [&](const std::string& t) { return cam7_error(t, dir); };
   const std::string outside = with(text, "max: [2, 2, 1]", "max: [2.5, 2, 1]");
   EXPECT_EQ(error(outside), "cams/cam7.yaml:" + std::to_string(line_of(outside, "[2.5, 2, 1]")) +
                                 ": workcell.guarded_volumes[1]: must lie inside the monitored "
