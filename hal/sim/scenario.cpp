@@ -8,6 +8,7 @@
 #include <system_error>
 #include <tuple>
 
+#include "shared/camera/camera_file.hpp"
 #include "shared/camera/distortion.hpp"
 #include "shared/config/yaml_reader.hpp"
 #include "shared/robot/urdf_loader.hpp"
@@ -307,8 +308,8 @@ ObjectSpec parse_object(const YamlNode& n) {
 }
 
 Scenario parse_root(const YamlNode& root, const std::filesystem::path& base_dir) {
-  root.expect_keys(
-      {"duration_s", "seed", "monitored_volume", "background", "robot", "cameras", "objects"});
+  root.expect_keys({"duration_s", "seed", "monitored_volume", "guarded_volumes", "background",
+                    "robot", "cameras", "objects"});
   Scenario s;
   s.source = root.source();
   s.base_dir = base_dir;
@@ -317,6 +318,16 @@ Scenario parse_root(const YamlNode& root, const std::filesystem::path& base_dir)
   const YamlNode mv = root.get("monitored_volume");
   mv.expect_keys({"min", "max"});
   s.monitored_volume = parse_min_max(mv);
+  if (const auto gv = root.find("guarded_volumes")) {
+    for (const YamlNode& g : gv->items(0, cam::kMaxGuardedVolumes)) {
+      g.expect_keys({"min", "max"});
+      const geo::Aabb b = parse_min_max(g);
+      if (!((b.min.array() >= s.monitored_volume.min.array()).all() &&
+            (b.max.array() <= s.monitored_volume.max.array()).all()))
+        g.fail("must lie inside the monitored_volume");
+      s.guarded_volumes.push_back(b);
+    }
+  }
 
   if (const auto bg = root.find("background")) {
     for (const YamlNode& b : bg->items()) {

@@ -97,6 +97,10 @@ struct Scenario {
   double duration_s = 0.0;
   std::uint64_t seed = 0;
   geo::Aabb monitored_volume;
+  // Optional: boxes no part of a person can enter, handed to the gateway as its
+  // workcell.guarded_volumes (gateway/fusion/FUSION.md). The simulator does not enforce them: a
+  // scenario whose objects enter one breaks the assumption (and the HIL truth check will say so).
+  std::vector<geo::Aabb> guarded_volumes;
   std::vector<BackgroundBox> background;
   RobotSpec robot;
   std::vector<CameraSpec> cameras;  // >= 1

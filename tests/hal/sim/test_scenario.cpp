@@ -291,7 +291,7 @@ TEST_F(ScenarioTest, UnknownKeyIsRejected) {
   const std::string u = edited("seed: 7\n", "seed: 7\nspeed_limit: 3\n");
   EXPECT_EQ(error_of(u),
             "test.yaml:3: speed_limit: unknown key (allowed here: duration_s, seed, "
-            "monitored_volume, background, robot, cameras, objects)");
+            "monitored_volume, guarded_volumes, background, robot, cameras, objects)");
   // Size keys belong to their shape: a human has a fixed size.
   const std::string h =
       edited("{id: person, shape: human,", "{id: person, shape: human, radius: 0.31,");
@@ -350,6 +350,26 @@ TEST_F(ScenarioTest, OtherRangeChecks) {
   const std::string a = edited("albedo: [1, 0, 0.5]", "albedo: [1, 0, 128]");
   EXPECT_EQ(error_of(a), "test.yaml:" + std::to_string(line_of(a, "128]")) +
                              ": background[1].albedo[2]: must be in [0, 1], got 128");
+}
+
+// Guarded volumes: optional boxes inside the monitored volume, handed to the gateway.
+TEST_F(ScenarioTest, GuardedVolumes) {
+  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
+  const std::string g = edited(mv, mv + "\nguarded_volumes:\n  - {min: [-0.5, -0.5, 0], max: "
+                                        "[0.5, 0.5, 0.4]}");
+  const Scenario s = parse(g);
+  ASSERT_EQ(s.guarded_volumes.size(), 1u);
+  EXPECT_EQ(s.guarded_volumes[0].max, geo::Vec3(0.5, 0.5, 0.4));
+  EXPECT_TRUE(parse(kBase).guarded_volumes.empty());
+  const std::string out = edited(mv, mv + "\nguarded_volumes:\n  - {min: [-0.5, -0.5, 0], max: "
+                                          "[0.5, 0.5, 3.5]}");
+  EXPECT_EQ(error_of(out), "test.yaml:" + std::to_string(line_of(out, "3.5]}")) +
+                               ": guarded_volumes[0]: must lie inside the monitored_volume");
+  const std::string flat = edited(mv, mv + "\nguarded_volumes:\n  - {min: [-0.5, -0.5, 0], max: "
+                                           "[0.5, 0.5, 0]}");
+  EXPECT_NE(error_of(flat).find("guarded_volumes[0].max: must exceed min on every axis (z"),
+            std::string::npos)
+      << error_of(flat);
 }
 
 TEST_F(ScenarioTest, NonIncreasingTimes) {

@@ -74,8 +74,11 @@ void write_gateway_config(const sim::Scenario& sc, const std::filesystem::path& 
     << "  monitored_volume: {min: " << vec3(sc.monitored_volume.min)
     << ", max: " << vec3(sc.monitored_volume.max) << "}\n"
     << "  robot_urdf: \"" << std::filesystem::absolute(sc.robot.urdf).string() << "\"\n"
-    << "  robot_base: " << matrix(sc.robot.base_to_world) << "\n"
-    << "camera_board: \"" << std::filesystem::absolute(camera_board).string() << "\"\n"
+    << "  robot_base: " << matrix(sc.robot.base_to_world) << "\n";
+  if (!sc.guarded_volumes.empty()) g << "  guarded_volumes:\n";
+  for (const geo::Aabb& b : sc.guarded_volumes)
+    g << "    - {min: " << vec3(b.min) << ", max: " << vec3(b.max) << "}\n";
+  g << "camera_board: \"" << std::filesystem::absolute(camera_board).string() << "\"\n"
     << "cameras:\n";
   for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
     g << "  - {file: cameras/" << sc.cameras[i].id << "/camera.yaml, level: " << levels.at(i)
