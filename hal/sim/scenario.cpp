@@ -318,16 +318,8 @@ Scenario parse_root(const YamlNode& root, const std::filesystem::path& base_dir)
   const YamlNode mv = root.get("monitored_volume");
   mv.expect_keys({"min", "max"});
   s.monitored_volume = parse_min_max(mv);
-  if (const auto gv = root.find("guarded_volumes")) {
-    for (const YamlNode& g : gv->items(0, cam::kMaxGuardedVolumes)) {
-      g.expect_keys({"min", "max"});
-      const geo::Aabb b = parse_min_max(g);
-      if (!((b.min.array() >= s.monitored_volume.min.array()).all() &&
-            (b.max.array() <= s.monitored_volume.max.array()).all()))
-        g.fail("must lie inside the monitored_volume");
-      s.guarded_volumes.push_back(b);
-    }
-  }
+  if (const auto gv = root.find("guarded_volumes"))
+    s.guarded_volumes = cam::parse_guarded_volumes(*gv, s.monitored_volume);
 
   if (const auto bg = root.find("background")) {
     for (const YamlNode& b : bg->items()) {

@@ -365,19 +365,24 @@ geo::Aabb parse_box(const YamlNode& n) {
 
 }  // namespace
 
+std::vector<geo::Aabb> parse_guarded_volumes(const YamlNode& list, const geo::Aabb& monitored) {
+  std::vector<geo::Aabb> out;
+  for (const YamlNode& item : list.items(0, kMaxGuardedVolumes)) {
+    const geo::Aabb g = parse_box(item);
+    if (!((g.min.array() >= monitored.min.array()).all() &&
+          (g.max.array() <= monitored.max.array()).all()))
+      item.fail("must lie inside the monitored volume");
+    out.push_back(g);
+  }
+  return out;
+}
+
 Workcell parse_workcell(const YamlNode& n, const std::string& directory) {
   n.expect_keys({"monitored_volume", "robot_urdf", "robot_base", "guarded_volumes"});
   Workcell w;
   w.monitored_volume = parse_box(n.get("monitored_volume"));
-  if (const auto list = n.find("guarded_volumes")) {
-    for (const YamlNode& item : list->items(0, kMaxGuardedVolumes)) {
-      const geo::Aabb g = parse_box(item);
-      const geo::Aabb& m = w.monitored_volume;
-      if (!((g.min.array() >= m.min.array()).all() && (g.max.array() <= m.max.array()).all()))
-        item.fail("must lie inside the monitored volume");
-      w.guarded_volumes.push_back(g);
-    }
-  }
+  if (const auto list = n.find("guarded_volumes"))
+    w.guarded_volumes = parse_guarded_volumes(*list, w.monitored_volume);
   const YamlNode urdf = n.get("robot_urdf");
   std::filesystem::path p(urdf.as_string());
   if (p.empty()) urdf.fail("expected a file path, got an empty string");

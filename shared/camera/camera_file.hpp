@@ -97,6 +97,11 @@ struct CameraFile {
 // Throws config::Error.
 Workcell parse_workcell(const config::YamlNode& n, const std::string& directory);
 
+// A `guarded_volumes` list (the workcell's, also a scenario's): at most kMaxGuardedVolumes
+// {min, max} boxes, each inside `monitored`. Throws config::Error naming the item.
+std::vector<geo::Aabb> parse_guarded_volumes(const config::YamlNode& list,
+                                             const geo::Aabb& monitored);
+
 // Reads and validates a camera file. Throws config::Error.
 CameraFile load_camera_file(const std::string& path);
 // Same from text (tests): `source_name` stands for the file in messages and `directory` is the

@@ -364,7 +364,7 @@ TEST_F(ScenarioTest, GuardedVolumes) {
   const std::string out = edited(mv, mv + "\nguarded_volumes:\n  - {min: [-0.5, -0.5, 0], max: "
                                           "[0.5, 0.5, 3.5]}");
   EXPECT_EQ(error_of(out), "test.yaml:" + std::to_string(line_of(out, "3.5]}")) +
-                               ": guarded_volumes[0]: must lie inside the monitored_volume");
+                               ": guarded_volumes[0]: must lie inside the monitored volume");
   const std::string flat = edited(mv, mv + "\nguarded_volumes:\n  - {min: [-0.5, -0.5, 0], max: "
                                            "[0.5, 0.5, 0]}");
   EXPECT_NE(error_of(flat).find("guarded_volumes[0].max: must exceed min on every axis (z"),
