@@ -82,13 +82,13 @@ std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::ui
 }
 
 std::unique_ptr<CycleLog> CycleLog::open(const std::string& path, std::string& error,
-                                         std::uint64_t origin_ns) {
+                                         std::size_t cameras, std::uint64_t origin_ns) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
     error = "cycle log " + path + ": open: " + std::strerror(errno);
     return nullptr;
   }
-  return std::unique_ptr<CycleLog>(new CycleLog(f, origin_ns));
+  return std::unique_ptr<CycleLog>(new CycleLog(f, cameras, origin_ns));
 }
 
 CycleLog::~CycleLog() {

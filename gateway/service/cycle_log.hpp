@@ -14,6 +14,7 @@
 //   the camera has none (not used, nothing occupied)
 #include <cstdio>
 #include <span>
+#include <vector>
 
 #include "gateway/service/gateway.hpp"
 
@@ -26,26 +27,36 @@ namespace vigil::gateway {
 std::size_t format_cycle_json(const CycleReport& r, std::span<char> out,
                               std::uint64_t origin_ns = 0);
 
+// Bytes a line needs for `cameras` camera entries, with room to spare: the fixed fields with
+// every fault named, and per camera its widest entry (64-bit counters, the longest names) are
+// under half of it (test_cycle_log.cpp formats such lines).
+constexpr std::size_t cycle_line_capacity(std::size_t cameras) {
+  return 3072 + 512 * cameras;
+}
+
 class CycleLog {
  public:
-  // Creates or truncates path. nullptr and `error` naming the path on failure. Start-up.
-  // origin_ns: as format_cycle_json's.
+  // Creates or truncates path; the line buffer holds cycle_line_capacity(cameras) (start-up, so
+  // no line of a configured gateway is lost for size). nullptr and `error` naming the path on
+  // failure. origin_ns: as format_cycle_json's.
   static std::unique_ptr<CycleLog> open(const std::string& path, std::string& error,
-                                        std::uint64_t origin_ns = 0);
+                                        std::size_t cameras, std::uint64_t origin_ns = 0);
   ~CycleLog();
   CycleLog(const CycleLog&) = delete;
   CycleLog& operator=(const CycleLog&) = delete;
-  // One line. A failure is counted and the log goes on. No heap.
+  // One line. A failure (a write error; a line longer than the buffer, which the capacity
+  // rules out for the configured cameras) is counted and the log goes on. No heap.
   void write(const CycleReport& r);
   void flush();
   std::uint64_t lines() const { return lines_; }
   std::uint64_t errors() const { return errors_; }
 
  private:
-  CycleLog(std::FILE* f, std::uint64_t origin_ns) : file_(f), origin_ns_(origin_ns) {}
+  CycleLog(std::FILE* f, std::size_t cameras, std::uint64_t origin_ns)
+      : file_(f), origin_ns_(origin_ns), buffer_(cycle_line_capacity(cameras) + 1) {}
   std::FILE* file_;
   std::uint64_t origin_ns_;
-  std::array<char, 8192> buffer_{};
+  std::vector<char> buffer_;  // a line and its newline
   std::uint64_t lines_ = 0;
   std::uint64_t errors_ = 0;
 };

@@ -268,7 +268,8 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<vigil::gateway::CycleLog> cycle_log;
   if (!args->cycles_jsonl.empty()) {
-    cycle_log = vigil::gateway::CycleLog::open(args->cycles_jsonl, error, args->time_origin_ns);
+    cycle_log = vigil::gateway::CycleLog::open(args->cycles_jsonl, error, config.cameras.size(),
+                                               args->time_origin_ns);
     if (!cycle_log) {
       std::fprintf(stderr, "vigil-gateway: --cycles-jsonl: %s\n", error.c_str());
       return 2;
@@ -378,7 +379,10 @@ int main(int argc, char** argv) {
   }
   gw->send_stop();
   if (candump) candump->flush();
-  if (cycle_log) cycle_log->flush();
+  if (cycle_log) {
+    cycle_log->flush();
+    log->info("event=cycle_log lines={} errors={}", cycle_log->lines(), cycle_log->errors());
+  }
   if (snapshots) {
     snapshots->flush();
     log->info("event=snapshots lines={} errors={} incomplete={}", snapshots->lines(),
