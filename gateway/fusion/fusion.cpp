@@ -212,7 +212,7 @@ struct Fusion::Impl {
     std::vector<Storage> outside;
   };
   std::vector<Guard> guards;
-  Storage guard_clip, guard_best;
+  Storage guard_clip, guard_part, guard_best;  // a clip; this guard's closest; the largest
   std::vector<CameraReport> reports;
   std::vector<Candidate> candidates;
   const pipeline::SafetyZone* zone = nullptr;
@@ -233,6 +233,7 @@ Fusion::Impl::Impl(const FusionConfig& c)
       plane_buffer(c.max_piece_planes),
       best_piece(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
       guard_clip(guard_planes(c), 2 * guard_planes(c) + 8),
+      guard_part(guard_planes(c), 2 * guard_planes(c) + 8),
       guard_best(guard_planes(c), 2 * guard_planes(c) + 8) {
   for (const geo::Aabb& g : c.guarded_volumes) {
     Guard& gd = guards.emplace_back();
@@ -438,18 +439,21 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
     }
     ++n.detached_shadow;  // shadows that do not touch the robot hide what they hide: unknown
   }
-  // A guarded volume (FUSION.md): only the part of the piece outside it counts. Outside one
-  // guard is a superset of outside all of them, so the distance stays a lower bound.
-  const geo::Polytope* counted = &piece;
-  pipeline::ZoneDistance z = zd;
+  // Guarded volumes (FUSION.md): only the part of the piece outside them counts. P minus all
+  // guards lies in P minus each one, so the largest per-guard distance is still a lower bound.
   const geo::Aabb pb = piece.bounds();
-  for (Guard& g : guards) {
-    if (!g.box.intersects(pb)) continue;
+  for (const Guard& g : guards) {
     if (inside(pb, g.box)) {
-      ++n.guarded;  // wholly inside the guard (exact: a polytope is inside a box iff its box is)
+      ++n.guarded;  // wholly inside a guard (exact: a polytope is inside a box iff its box is)
       return;
     }
+  }
+  const geo::Polytope* counted = &piece;
+  pipeline::ZoneDistance z = zd;
+  for (Guard& g : guards) {
+    if (!g.box.intersects(pb)) continue;
     double dg = std::numeric_limits<double>::infinity();
+    pipeline::ZoneDistance zg = zd;
     bool clipped = true;
     for (Storage& o : g.outside) {
       if (!o.poly->bounds().intersects(pb)) continue;
@@ -463,7 +467,7 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
       }
       if (st != geo::ClipStatus::kNonEmpty || guard_clip.poly->empty()) {
         // Overflow gives a bounding box (a superset: sound); invalid cannot happen for valid
-        // pieces, and then the whole piece counts. Either way: flagged.
+        // pieces, and then this guard removes nothing. Either way: flagged.
         report.degraded = true;
         if (st == geo::ClipStatus::kInvalidInput || guard_clip.poly->empty()) {
           clipped = false;
@@ -476,19 +480,17 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
       const double dz = zo.valid ? zo.distance : 0.0;
       if (dz < dg) {
         dg = dz;
-        z = zo;
-        *guard_best.poly = *guard_clip.poly;
+        zg = zo;
+        *guard_part.poly = *guard_clip.poly;
       }
     }
-    // Every part outside the guard empty yet the piece not inside it: a flat piece on the
-    // guard's boundary, or a failed clip. The whole piece counts.
-    if (!clipped || dg == std::numeric_limits<double>::infinity()) {
-      z = zd;
-      break;
-    }
+    // Every part outside this guard empty yet the piece not inside it: a flat piece on the
+    // guard's boundary, or a failed clip. This guard removes nothing.
+    if (!clipped || dg == std::numeric_limits<double>::infinity() || dg <= d) continue;
     d = dg;
+    z = zg;
+    *guard_best.poly = *guard_part.poly;
     counted = guard_best.poly.get();
-    break;
   }
   if (d >= best) return;
   ++n.unknown_pieces;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <span>
 
 #include "gateway/fusion/fusion.hpp"
 #include "shared/geometry/clip.hpp"
@@ -25,13 +26,39 @@ struct Oracle {
   double distance = kInf;
   double shadow_volume = 0.0;
   bool unseen_only = false;
+  double sampled = kInf;  // with guards: sampled_distance_outside over the unknown tuples
 };
 
+// The distance from the sphere (c, r) to the part of box b outside every guard, sampled on an
+// 11^3 grid of b: at least the exact distance (the samples lie in the set), so the lower bound
+// the fusion reports must not exceed it. An independent check of soundness, not of the rule.
+double sampled_distance_outside(const geo::Aabb& b, std::span<const geo::Aabb> guards,
+                                const geo::Vec3& c, double r) {
+  double best = kInf;
+  constexpr int kN = 10;
+  for (int i = 0; i <= kN; ++i) {
+    for (int j = 0; j <= kN; ++j) {
+      for (int k = 0; k <= kN; ++k) {
+        const geo::Vec3 f(i / double(kN), j / double(kN), k / double(kN));
+        const geo::Vec3 p = b.min + (b.max - b.min).cwiseProduct(f);
+        bool in_guard = false;
+        for (const geo::Aabb& g : guards)  // closed: its surface (a flat set) is not sampled
+          in_guard = in_guard ||
+                     ((p.array() >= g.min.array()).all() && (p.array() <= g.max.array()).all());
+        if (!in_guard) best = std::min(best, std::max(0.0, (p - c).norm() - r));
+      }
+    }
+  }
+  return best;
+}
+
 // Brute force over all tuples with the rule of FUSION.md (the specification).
-// With a guard (a guarded volume): an unknown tuple counts by its part outside the guard, the
-// union of its meets with the six boxes of the monitored volume beyond each face of the guard.
+// With guards (guarded volumes): a tuple inside one counts for nothing; otherwise, per guard it
+// meets, by its part outside that guard (the union of its meets with the six boxes of the
+// monitored volume beyond each face), and the largest of those distances counts.
 Oracle brute_force(const std::vector<TestCamera>& cams, const geo::Aabb& monitored,
-                   const geo::Vec3& c, double r, double contact, const geo::Aabb* guard = nullptr) {
+                   const geo::Vec3& c, double r, double contact,
+                   std::span<const geo::Aabb> guards = {}) {
   Oracle o;
   std::vector<std::size_t> idx(cams.size(), 0);
   for (;;) {
@@ -50,22 +77,30 @@ Oracle brute_force(const std::vector<TestCamera>& cams, const geo::Aabb& monitor
         o.shadow_volume += test::box_volume(b);
       } else {
         double dg = d;
-        if (guard != nullptr && test::solid(test::meet(b, *guard))) {
-          dg = kInf;
+        for (const geo::Aabb& guard : guards) {
+          if (!test::solid(test::meet(b, guard))) continue;
+          double dgi = kInf;
           for (int axis = 0; axis < 3; ++axis) {
             for (int side = 0; side < 2; ++side) {
               geo::Aabb beyond = monitored;
-              if (side == 0) beyond.max[axis] = guard->min[axis];
-              if (side == 1) beyond.min[axis] = guard->max[axis];
+              if (side == 0) beyond.max[axis] = guard.min[axis];
+              if (side == 1) beyond.min[axis] = guard.max[axis];
               const geo::Aabb part = test::meet(b, beyond);
-              if (test::solid(part)) dg = std::min(dg, test::sphere_box_distance(c, r, part));
+              if (test::solid(part)) dgi = std::min(dgi, test::sphere_box_distance(c, r, part));
             }
           }
+          if (std::isinf(dgi)) {  // inside this guard
+            dg = kInf;
+            break;
+          }
+          dg = std::max(dg, dgi);
         }
         if (dg < o.distance) {
           o.distance = dg;
           o.unseen_only = unseen_only;
         }
+        if (!guards.empty())
+          o.sampled = std::min(o.sampled, sampled_distance_outside(b, guards, c, r));
       }
     }
     std::size_t k = 0;
@@ -123,14 +158,14 @@ TEST(Fusion, TwoCamerasKnownBoxes) {
   EXPECT_NEAR(geo::volume(*r.closest_piece), 0.5 * 0.5 * 1.0, 1e-9);
 }
 
-// Random boxes of 1..4 cameras against the brute force, optionally with a guarded volume.
-void random_boxes_match_brute_force(const geo::Aabb* guard) {
+// Random boxes of 1..4 cameras against the brute force, optionally with guarded volumes.
+void random_boxes_match_brute_force(std::span<const geo::Aabb> guards) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-2.8, 2.8), uz(-0.3, 3.2), size(0.2, 1.6);
   std::uniform_int_distribution<int> kind(0, 2);
   FusionConfig cfg = test::test_config();
   cfg.shadow_contact_m = 0.05;
-  if (guard != nullptr) cfg.guarded_volumes.push_back(*guard);
+  cfg.guarded_volumes.assign(guards.begin(), guards.end());
   Fusion f(cfg);
   std::uint64_t guarded = 0;
   int changed = 0;
@@ -156,14 +191,15 @@ void random_boxes_match_brute_force(const geo::Aabb* guard) {
     }
     const pipeline::SafetyZone zone = test::sphere_zone(c, radius);
     const Oracle o =
-        brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m, guard);
+        brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m, guards);
     const auto occ = occupancies(cams);
     const FusionReport& r = f.run(input_for(occ, zone));
     ASSERT_FALSE(r.overflow) << trial;
     guarded += r.counters.guarded;
-    if (guard != nullptr) {  // the guard matters in some trials (else the test proves little)
+    if (!guards.empty()) {  // the guards matter in some trials (else the test proves little)
       const Oracle open = brute_force(cams, cfg.monitored_volume, c, radius, cfg.shadow_contact_m);
       changed += o.distance > open.distance + 1e-9;
+      EXPECT_LE(r.distance, o.sampled + 1e-9) << "trial " << trial << ": not a lower bound";
     }
     if (std::isinf(o.distance)) {
       EXPECT_TRUE(std::isinf(r.distance)) << trial;
@@ -180,26 +216,59 @@ void random_boxes_match_brute_force(const geo::Aabb* guard) {
   }
   EXPECT_GT(finite, 30);
   EXPECT_GT(robot_volume_cases, 5);
-  if (guard != nullptr) {
-    EXPECT_GT(guarded, 0u) << "no tuple lay wholly inside the guard";
+  if (!guards.empty()) {
+    EXPECT_GT(guarded, 0u) << "no tuple lay wholly inside a guard";
     EXPECT_GT(changed, 5) << "the guard changed too few distances";
   }
   std::printf(
       "random boxes%s: %d of 60 trials with a finite distance, %d with fused shadow, "
       "%llu tuples inside the guard, %d distances larger for it\n",
-      guard != nullptr ? " with a guard" : "", finite, robot_volume_cases,
+      guards.empty() ? "" : " with guards", finite, robot_volume_cases,
       static_cast<unsigned long long>(guarded), changed);
 }
 
 TEST(Fusion, RandomBoxesMatchBruteForce) {
-  random_boxes_match_brute_force(nullptr);
+  random_boxes_match_brute_force({});
 }
 
 // A guarded volume round the robot's base (as in a cell whose robot stands on a guarded
 // pedestal): the fused distance is that of the unknown space outside it.
 TEST(Fusion, RandomBoxesWithAGuardedVolumeMatchBruteForce) {
-  const geo::Aabb guard = box({-1, -1, 0}, {1, 1, 1.5});
-  random_boxes_match_brute_force(&guard);
+  const geo::Aabb guard[] = {box({-1, -1, 0}, {1, 1, 1.5})};
+  random_boxes_match_brute_force(guard);
+}
+
+// Two guards side by side (a pedestal and a machine beside it) and one apart: every guard a
+// piece meets raises its bound, not only the first.
+TEST(Fusion, RandomBoxesWithSeveralGuardedVolumesMatchBruteForce) {
+  const geo::Aabb guards[] = {box({-1, -1, 0}, {1, 1, 1.5}), box({1, -2, 0}, {2.5, 0.5, 1.0}),
+                              box({-2.5, 1.5, 0}, {-1.5, 3, 2})};
+  random_boxes_match_brute_force(guards);
+}
+
+// Closed form: a slab over two adjacent guards counts by its part beyond both only through the
+// larger of the two single-guard distances (a lower bound; FUSION.md).
+TEST(Fusion, EveryGuardAPieceMeetsRaisesItsDistance) {
+  const geo::Vec3 c(0, 0, 1.2);
+  const pipeline::SafetyZone zone = test::sphere_zone(c, 0.3);
+  std::vector<TestCamera> cams(1);
+  cams[0].id = 1;
+  cams[0].add(box({-2, -0.2, 0}, {2, 0.2, 0.4}), PieceKind::kUnknown);  // a slab along x
+  const auto occ = occupancies(cams);
+  FusionConfig cfg = test::test_config();
+  // Guard A covers x in [-0.5, 2.5] of it, guard B x in [-2.5, -0.5]: together all of it.
+  cfg.guarded_volumes = {box({-0.5, -1, 0}, {2.5, 1, 0.5}), box({-2.5, -1, 0}, {-0.5, 1, 0.5})};
+  Fusion f(cfg);
+  const FusionReport& r = f.run(input_for(occ, zone));
+  // Outside A alone: x <= -0.5, nearest (-0.5, 0, 0.4); outside B alone: x >= -0.5, nearest
+  // (0, 0, 0.4). The larger: sqrt(0.25 + 0.64) - 0.3. With A alone it would be that too, with
+  // B alone 0.5: the order of the guards must not matter.
+  const double both = std::sqrt(0.5 * 0.5 + 0.8 * 0.8) - 0.3;
+  EXPECT_NEAR(r.distance, both, 1e-9);
+  std::swap(cfg.guarded_volumes[0], cfg.guarded_volumes[1]);
+  Fusion swapped(cfg);
+  EXPECT_NEAR(swapped.run(input_for(occ, zone)).distance, both, 1e-9);
+  EXPECT_FALSE(r.degraded);
 }
 
 // Closed forms: a floor slab round the base, a guard over the base's part of it.
