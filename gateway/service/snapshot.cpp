@@ -58,7 +58,10 @@ void put_robot(JsonText& w, const pipeline::SafetyZone* zone) {
 }  // namespace
 
 SnapshotBuilder::SnapshotBuilder(const GatewayConfig& config, SnapshotOptions options)
-    : volume_(config.workcell.monitored_volume), options_(options), scratch_(512, 256) {
+    : volume_(config.workcell.monitored_volume),
+      guards_(config.workcell.guarded_volumes),
+      options_(options),
+      scratch_(512, 256) {
   if (options.max_objects == 0 || options.max_clips == 0 || options.buffer_bytes < 1024) {
     throw std::invalid_argument("snapshot: max_objects and max_clips must be > 0, buffer >= 1 KiB");
   }
@@ -149,7 +152,15 @@ std::string_view SnapshotBuilder::build(const Gateway& gw, const CycleReport& r,
   w.vec(volume_.min);
   w.put(",\"max\":");
   w.vec(volume_.max);
-  w.put("}");
+  w.put("},\"guards\":[");
+  for (std::size_t i = 0; i < guards_.size(); ++i) {
+    w.put("%s{\"min\":", i ? "," : "");
+    w.vec(guards_[i].min);
+    w.put(",\"max\":");
+    w.vec(guards_[i].max);
+    w.put("}");
+  }
+  w.put("]");
   put_robot(w, gw.fused_zone());
   w.put(",\"closest\":");
   const geo::Polytope* closest = r.fusion != nullptr ? r.fusion->closest_piece : nullptr;

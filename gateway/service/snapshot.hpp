@@ -57,6 +57,7 @@ class SnapshotBuilder {
   void descend(std::size_t depth, bool has_unknown);
 
   geo::Aabb volume_;
+  std::vector<geo::Aabb> guards_;  // the workcell's guarded volumes, drawn as they are
   SnapshotOptions options_;
   std::vector<char> buffer_;
   geo::ClipScratch scratch_;

@@ -90,6 +90,22 @@ var VigilScene = (function () {
           ctx.beginPath(); ctx.moveTo(corners[e[0]][0], corners[e[0]][1]);
           ctx.lineTo(corners[e[1]][0], corners[e[1]][1]); ctx.stroke();
         });
+    // Guarded volumes (FUSION.md): green boxes under everything else, since they hold no one.
+    (scene.guards || []).forEach(function (g) {
+      var q = [];
+      for (var k = 0; k < 8; k++) {
+        q.push(P([k & 1 ? g.max[0] : g.min[0], k & 2 ? g.max[1] : g.min[1],
+                  k & 4 ? g.max[2] : g.min[2]]));
+      }
+      polygon(ctx, hull2d(q));
+      ctx.fillStyle = "rgba(60,150,70,0.18)"; ctx.fill();
+      ctx.strokeStyle = "rgba(40,120,50,0.8)"; ctx.lineWidth = 1;
+      [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7], [0, 4], [1, 5], [2, 6],
+       [3, 7]].forEach(function (e) {
+        ctx.beginPath(); ctx.moveTo(q[e[0]][0], q[e[0]][1]); ctx.lineTo(q[e[1]][0], q[e[1]][1]);
+        ctx.stroke();
+      });
+    });
     // Items drawn far to near (painter's order by the depth of their centre).
     var items = [];
     (scene.objects || []).forEach(function (o) {

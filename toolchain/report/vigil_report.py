@@ -415,7 +415,8 @@ positions, not a better algorithm, make it smaller.</p>
 <h2>Camera ages</h2>
 {ages_svg}
 <h2>3D snapshots</h2>
-<p>Fused unknown objects blue, robot orange, minimum-distance line red, closest fused piece dashed.
+<p>Fused unknown objects blue, robot orange, minimum-distance line red, closest fused piece dashed,
+guarded volumes green.
 Drag to rotate.</p>
 {"".join(snap_html) if snap_html else "<p>no snapshots (vigil-gateway --snapshots-jsonl)</p>"}
 {summary_html}

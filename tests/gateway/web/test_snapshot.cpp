@@ -158,6 +158,36 @@ TEST(Snapshot, SceneAgreesWithTheSimulatorsTruth) {
   EXPECT_EQ(allocations, 0);
 }
 
+// The workcell's guarded volumes are drawn as configured, so a person sees where the fusion
+// does not count unknown space (FUSION.md); none configured: an empty list.
+TEST(Snapshot, DrawsTheWorkcellsGuardedVolumes) {
+  GatewayWorkcell cell(kScenario, {3, 3, 3, 3});
+  GatewayConfig guarded = cell.gateway().config();
+  guarded.workcell.guarded_volumes = {geo::Aabb{{-0.8, -0.8, 0.0}, {0.8, 0.8, 0.5}},
+                                      geo::Aabb{{1.0, -2.0, 0.0}, {2.0, -1.25, 1.5}}};
+  SnapshotBuilder with(guarded);
+  SnapshotBuilder without(cell.gateway().config());
+  const CycleReport* r = nullptr;
+  for (int i = 0; i < 5; ++i)
+    r = &cell.step();
+  std::string_view text;
+  {
+    const vigil::test::AllocationScope scope;
+    text = with.build(cell.gateway(), *r, "test");
+    EXPECT_EQ(scope.count(), 0);
+  }
+  ASSERT_FALSE(text.empty());
+  const Json j = JsonReader::parse(text);
+  ASSERT_EQ(j["guards"].arr.size(), 2u) << text;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const geo::Aabb& g = guarded.workcell.guarded_volumes[i];
+    EXPECT_NEAR((vec(j["guards"][i]["min"]) - g.min).norm(), 0.0, 1e-4) << i;
+    EXPECT_NEAR((vec(j["guards"][i]["max"]) - g.max).norm(), 0.0, 1e-4) << i;
+  }
+  const Json none = JsonReader::parse(without.build(cell.gateway(), *r, "test"));
+  EXPECT_TRUE(none["guards"].arr.empty());
+}
+
 TEST(Snapshot, OverflowIsFlaggedNotSilent) {
   GatewayWorkcell cell(kScenario, {3, 4, 4, 2});
   SnapshotOptions few;

@@ -110,7 +110,11 @@ def main():
     # cycles leave it the time; the speed-limit cadence is not what this test is about.
     cfg = cfg.replace("cycle_s: 0.01\n", "cycle_s: 0.1\n")
     cfg = re.sub(r"controller:\n(  .*\n)+", "controller:\n  transport: socketcan\n  device: test-can\n", cfg)
+    # A guarded pedestal round the base (FUSION.md): the view must draw it (green).
+    cfg = cfg.replace("camera_board:", "  guarded_volumes:\n    - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}\n"
+                      "camera_board:", 1)
     assert "level: 3}" in cfg and "col1" not in cfg and "transport: socketcan" in cfg, cfg
+    assert "guarded_volumes:" in cfg, cfg
     assert "cycle_s: 0.1\n" in cfg, cfg
     path = os.path.join(work, "gateway.yaml")
     open(path, "w").write(cfg)
@@ -226,9 +230,11 @@ def main():
             if state["scene"] is None:
                 print("note: no scene in 21 answers of /state.json (the gateway had no time to spare)")
             else:
-                for k in ("robot", "objects", "line", "volume", "objects_complete"):
+                for k in ("robot", "objects", "line", "volume", "guards", "objects_complete"):
                     if k not in state["scene"]:
                         problems.append(f"state.json scene lacks {k}")
+                if len(state["scene"].get("guards", [])) != 1:
+                    problems.append(f"state.json scene guards: {state['scene'].get('guards')}, want 1 box")
         except (ValueError, KeyError, TypeError) as e:
             problems.append(f"/state.json: {st}: {e}: {body[:200]!r}")
         for raw, want in ((b"GET / HTTP/1.1\r\n\r\n", 400), (b"NONSENSE\r\n\r\n", 400),
@@ -310,11 +316,19 @@ def main():
                 else:
                     bgr = img.astype(int)
 
-                    def count(b_, g_, r_, tol=60):
-                        return int(np.sum(np.all(np.abs(bgr - [b_, g_, r_]) < tol, axis=2)))
+                    def count(b_, g_, r_, tol=60, part=None):
+                        px = bgr if part is None else part
+                        return int(np.sum(np.all(np.abs(px - [b_, g_, r_]) < tol, axis=2)))
                     orange, blue = count(20, 140, 240), count(220, 90, 40, 80)
+                    # The guard's fill, rgba(60,150,70,0.18) over the canvas background
+                    # #f7f7f4, in the 3D canvas only (top left, 640x480 below the header; the
+                    # state text, plot and camera table are green too). 1000-1400 px here; 260
+                    # without the guard drawn (other colours that come close).
+                    green = count(213, 230, 213, 10, bgr[75:560, 0:660])
                     print(f"screenshot {attempt} {shot}: {img.shape[1]}x{img.shape[0]}, "
-                          f"orange px {orange}, blue px {blue}")
+                          f"orange px {orange}, blue px {blue}, green px {green}")
+                    if green < 600:
+                        shot_problems.append(f"screenshot shows no guarded volume (green pixels {green})")
                     if orange < 200:
                         shot_problems.append(f"screenshot shows no robot (orange pixels {orange})")
                     if blue < 200:
