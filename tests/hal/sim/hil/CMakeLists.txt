@@ -92,6 +92,11 @@ if(VIGIL_HOST_TOOLS AND VIGIL_SYSTEM_PYTHON)
           --expect link_cut --at 6)
   hil_run(level_change_loss_corruption --scenario ${scenarios}/approach.yaml
           --faults ${faults}/level_loss_corruption.yaml --expect faults)
+  # A guarded pedestal round the base (FUSION.md), end to end: scenario -> vigil-hil's gateway
+  # configuration -> fusion -> cycles.jsonl. Without the guard, this run's fused closest points
+  # lie on the floor beside the base, inside the box; with it, none may.
+  hil_run(guarded_base --scenario ${scenarios}/approach.yaml --expect guarded
+          --guard=-0.8,-0.8,0,0.8,0.8,0.5)
   # Determinism (issue 5): two lockstep runs agree on every cycle and every truth sample, apart
   # from the gateway's wall-clock timings: with datagram loss, corruption and level changes
   # (SIGHUP) in any build; the demo cell (4 cameras, two colour at 30 fps) in optimised builds

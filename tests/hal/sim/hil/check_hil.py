@@ -15,6 +15,8 @@ the scenario's own claim (--expect):
   faults      datagram loss/corruption and level changes: the gateway detects corrupted and
               lost messages, each level change shows in the frames it uses within 1.5 s, and
               no cycle is unsafe
+  guarded     with --guard BOX (the scenario copied with that guarded volume, FUSION.md): no
+              cycle is unsafe, and no fused closest object point lies inside the guard
 
 Runs on vigil-hil's default lockstep clock (deterministic, any build), or with --realtime on the
 wall clock. Exit status 0 when all checks pass; the failures are printed.
@@ -197,6 +199,51 @@ def check_link_cut(out, cut_t, truth, fails):
         fails.append(f"the robot kept moving after the link was cut ({v:.4f} rad/s)")
 
 
+def scenario_with_guard(scenario, box, out):
+    """A copy of scenario in out with one guarded volume (hal/sim/SCENARIO.md) and its URDF path
+    made absolute; the file's own guards, if any, are an error (the check knows only BOX)."""
+    text = open(scenario).read()
+    if re.search(r"^guarded_volumes:", text, re.M):
+        raise SystemExit(f"{scenario}: already has guarded_volumes")
+    here = os.path.dirname(os.path.abspath(scenario))
+    text, n = re.subn(r"^(\s*urdf:\s*)(\S+)",
+                      lambda m: m.group(1) + os.path.normpath(os.path.join(here, m.group(2))),
+                      text, count=1, flags=re.M)
+    if n != 1 or "\ncameras:" not in text:
+        raise SystemExit(f"{scenario}: no robot urdf or cameras to copy")
+    lo, hi = ", ".join(map(str, box[:3])), ", ".join(map(str, box[3:]))
+    text = text.replace("\ncameras:", f"\nguarded_volumes:\n  - {{min: [{lo}], max: [{hi}]}}\n\n"
+                        "cameras:", 1)
+    path = os.path.join(out, "scenario_guarded.yaml")
+    os.makedirs(out, exist_ok=True)
+    open(path, "w").write(text)
+    return path
+
+
+def check_guarded(cycles, box, fails, tol=1e-3):
+    """The fusion counts an unknown piece only by its part outside the guard, so its closest
+    object point is never inside it (level-5 cameras do not know guards: their cycles are not
+    checked). Counted: how often the point lies on the guard's surface, where the guard held
+    the distance."""
+    lo, hi = box[:3], box[3:]
+    checked = on_surface = 0
+    for c in cycles:
+        p = c.get("object_point")
+        if c["t"] < 0 or c["source"] != "fused" or c["distance_m"] is None or p is None:
+            continue
+        checked += 1
+        depth = min(min(p[i] - lo[i], hi[i] - p[i]) for i in range(3))
+        if depth > tol:
+            fails.append(f"cycle {c['cycle']} t={c['t']:.3f}: closest object point {p} is "
+                         f"{depth:.3f} m inside the guard")
+        elif depth > -0.01:
+            on_surface += 1
+    print(f"guard {box}: {checked} fused cycles checked, closest point on its surface in "
+          f"{on_surface}")
+    if checked < 50:
+        fails.append(f"only {checked} fused cycles with a closest point to check")
+
+
 def check_faults(cycles, faults_text, camera_ids, fails):
     # Each level change of the fault file shows in the frames the gateway uses within 1.5 s.
     changes = [(m[0], float(m[1]), int(m[2])) for m in re.findall(
@@ -232,9 +279,11 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--faults")
     ap.add_argument("--expect", required=True,
-                    choices=["approach", "camera_kill", "link_cut", "faults"])
+                    choices=["approach", "camera_kill", "link_cut", "faults", "guarded"])
     ap.add_argument("--camera", help="the killed camera (camera_kill)")
     ap.add_argument("--at", type=float, help="the fault's time (camera_kill, link_cut)")
+    ap.add_argument("--guard", help="XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX: run the scenario with this "
+                    "guarded volume (guarded)")
     ap.add_argument("--realtime", action="store_true",
                     help="run on the wall clock (default: vigil-hil's lockstep clock)")
     ap.add_argument("--startup", help="vigil-hil --startup (default: 20 with --realtime, "
@@ -242,6 +291,12 @@ def main():
     args = ap.parse_args()
 
     shutil.rmtree(args.out, ignore_errors=True)
+    guard = None
+    if args.expect == "guarded":
+        guard = [float(v) for v in (args.guard or "").split(",") if v]
+        if len(guard) != 6 or any(guard[i] >= guard[i + 3] for i in range(3)):
+            ap.error("--expect guarded needs --guard XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX with max > min")
+        args.scenario = scenario_with_guard(args.scenario, guard, args.out + "-scenario")
     cmd = [args.hil, "--scenario", args.scenario, "--out", args.out]
     if args.realtime:
         cmd += ["--realtime", "--startup", args.startup or "20"]
@@ -275,6 +330,8 @@ def main():
             check_camera_kill(cycles, index, args.at, fps, 2.0, 0.01, fails)
         elif args.expect == "link_cut":
             check_link_cut(args.out, args.at, truth, fails)
+        elif args.expect == "guarded":
+            check_guarded(cycles, guard, fails)
         else:
             cams = re.findall(r"id: (\S+), type:", open(args.scenario).read())
             check_faults(cycles, open(args.faults).read(), cams, fails)
