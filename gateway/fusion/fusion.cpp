@@ -9,6 +9,7 @@
 
 #include "gateway/fusion/grow.hpp"
 #include "shared/geometry/clip.hpp"
+#include "shared/pipeline/guarded_distance.hpp"
 
 namespace vigil::fusion {
 
@@ -164,10 +165,9 @@ bool earlier_distance(std::span<const CameraDistance> d, std::size_t i) {
 
 constexpr double kContainTol = 1e-6;  // metres: numerical slack of point-in-piece tests
 
-// Planes of a leaf piece (fused, or one camera's grown piece) clipped by a box beyond a face of
-// a guard.
-std::size_t guard_planes(const FusionConfig& c) {
-  return std::max(c.max_fused_planes, c.max_piece_planes + 6) + 6;
+// Planes of a leaf piece: fused, or one camera's grown piece (the guards' clips add 6).
+std::size_t leaf_planes(const FusionConfig& c) {
+  return std::max(c.max_fused_planes, c.max_piece_planes + 6);
 }
 
 }  // namespace
@@ -205,14 +205,7 @@ struct Fusion::Impl {
   std::vector<const Entry*> tuple;
   std::vector<int> best_tuple;
   Storage best_piece;
-  // Per guarded volume, the monitored volume outside each of its 6 faces (their union is M
-  // minus the guard's interior), and the clip of a leaf with one of them.
-  struct Guard {
-    geo::Aabb box;
-    std::vector<Storage> outside;
-  };
-  std::vector<Guard> guards;
-  Storage guard_clip, guard_part, guard_best;  // a clip; this guard's closest; the largest
+  pipeline::GuardedDistance guards;
   std::vector<CameraReport> reports;
   std::vector<Candidate> candidates;
   const pipeline::SafetyZone* zone = nullptr;
@@ -232,27 +225,7 @@ Fusion::Impl::Impl(const FusionConfig& c)
               c.max_fused_planes + c.max_piece_planes + 12),
       plane_buffer(c.max_piece_planes),
       best_piece(c.max_fused_planes + 6, 2 * (c.max_fused_planes + 6) + 8),
-      guard_clip(guard_planes(c), 2 * guard_planes(c) + 8),
-      guard_part(guard_planes(c), 2 * guard_planes(c) + 8),
-      guard_best(guard_planes(c), 2 * guard_planes(c) + 8) {
-  for (const geo::Aabb& g : c.guarded_volumes) {
-    Guard& gd = guards.emplace_back();
-    gd.box = g;
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int side = 0; side < 2; ++side) {
-        geo::Aabb o = c.monitored_volume;
-        if (side == 0) {
-          o.max[axis] = std::min(o.max[axis], g.min[axis]);
-        } else {
-          o.min[axis] = std::max(o.min[axis], g.max[axis]);
-        }
-        // The guard reaches the boundary of M on this side: nothing (or a flat box) beyond it.
-        if ((o.max.array() <= o.min.array()).any()) continue;
-        gd.outside.emplace_back(6, 8);
-        gd.outside.back().poly->set_aabb(o);
-      }
-    }
-  }
+      guards(c.monitored_volume, c.guarded_volumes, leaf_planes(c)) {
   const std::size_t piece_planes = c.max_piece_planes + 6;
   slots.resize(c.max_cameras);
   for (Slot& s : slots) {
@@ -439,58 +412,26 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
     }
     ++n.detached_shadow;  // shadows that do not touch the robot hide what they hide: unknown
   }
-  // Guarded volumes (FUSION.md): only the part of the piece outside them counts. P minus all
-  // guards lies in P minus each one, so the largest per-guard distance is still a lower bound.
-  const geo::Aabb pb = piece.bounds();
-  for (const Guard& g : guards) {
-    if (inside(pb, g.box)) {
-      ++n.guarded;  // wholly inside a guard (exact: a polytope is inside a box iff its box is)
-      return;
-    }
-  }
+  // Guarded volumes (FUSION.md, shared/pipeline/guarded_distance.hpp): only the part of the
+  // piece outside them counts.
   const geo::Polytope* counted = &piece;
   pipeline::ZoneDistance z = zd;
-  for (Guard& g : guards) {
-    if (!g.box.intersects(pb)) continue;
-    double dg = std::numeric_limits<double>::infinity();
-    pipeline::ZoneDistance zg = zd;
-    bool clipped = true;
-    for (Storage& o : g.outside) {
-      if (!o.poly->bounds().intersects(pb)) continue;
-      ++n.clips;
-      ++budget_used;  // the guard's clips count like the search's
-      const geo::ClipStatus st =
-          geo::intersect_polytopes(piece, *o.poly, scratch, *guard_clip.poly);
-      if (st == geo::ClipStatus::kEmpty) {
-        ++n.clips_empty;
-        continue;
-      }
-      if (st != geo::ClipStatus::kNonEmpty || guard_clip.poly->empty()) {
-        // Overflow gives a bounding box (a superset: sound); invalid cannot happen for valid
-        // pieces, and then this guard removes nothing. Either way: flagged.
-        report.degraded = true;
-        if (st == geo::ClipStatus::kInvalidInput || guard_clip.poly->empty()) {
-          clipped = false;
-          break;
-        }
-      }
-      ++n.distance_queries;
-      const geo::Polytope* one[] = {guard_clip.poly.get()};
-      const pipeline::ZoneDistance zo = pipeline::minimum_distance(*zone, one);
-      const double dz = zo.valid ? zo.distance : 0.0;
-      if (dz < dg) {
-        dg = dz;
-        zg = zo;
-        *guard_part.poly = *guard_clip.poly;
-      }
+  if (!guards.empty()) {
+    const pipeline::GuardedDistance::Result& g = guards.distance(*zone, piece, zd);
+    n.clips += g.clips;
+    n.clips_empty += g.clips_empty;
+    n.distance_queries += g.clips - g.clips_empty;
+    budget_used += g.clips;  // the guard's clips count like the search's
+    report.degraded = report.degraded || g.degraded;
+    if (g.outcome == pipeline::GuardedDistance::Outcome::kInside) {
+      ++n.guarded;
+      return;
     }
-    // Every part outside this guard empty yet the piece not inside it: a flat piece on the
-    // guard's boundary, or a failed clip. This guard removes nothing.
-    if (!clipped || dg == std::numeric_limits<double>::infinity() || dg <= d) continue;
-    d = dg;
-    z = zg;
-    *guard_best.poly = *guard_part.poly;
-    counted = guard_best.poly.get();
+    if (g.outcome == pipeline::GuardedDistance::Outcome::kClipped) {
+      z = g.zd;
+      d = g.zd.valid ? g.zd.distance : 0.0;
+      counted = g.part;
+    }
   }
   if (d >= best) return;
   ++n.unknown_pieces;
