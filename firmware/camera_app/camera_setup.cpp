@@ -130,6 +130,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   cam::CameraModel model;
   robot::KinematicModel robot_model;
   geo::Aabb volume;
+  std::vector<geo::Aabb> guards;  // the workcell's guarded volumes (level 5 leaves them out)
   int level = 0;
   std::optional<std::uint64_t> recorded_background;  // a replayed recording's empty-cell frames
   if (!o.scenario.empty()) {
@@ -155,6 +156,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     model = rt->world->cameras()[index];
     robot_model = rt->world->robot_model();
     volume = rt->world->scenario().monitored_volume;
+    guards = rt->world->scenario().guarded_volumes;
     level = cams[index].level;
   } else {
     if (rt->board.backend == board::Backend::kSim) {
@@ -172,6 +174,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     rt->node_id = o.node_id.value_or(cf.node_id);
     model = cf.model;
     volume = cf.workcell->monitored_volume;
+    guards = cf.workcell->guarded_volumes;
     robot_model = robot::load_urdf(cf.workcell->robot_urdf);
     robot_model.base_to_world = cf.workcell->robot_base;
     level = cf.level;
@@ -225,8 +228,8 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   if (!link) throw SetupError("--gateway " + o.gateway + ": " + error);
   rt->link = std::move(link);
 
-  rt->pipeline = std::make_unique<pipeline::CameraPipeline>(model, robot_model, volume,
-                                                            rt->capacity, settings_for(level));
+  rt->pipeline = std::make_unique<pipeline::CameraPipeline>(
+      model, robot_model, volume, rt->capacity, settings_for(level), guards);
   // Learning from frames that show objects would make them background, i.e. free space.
   if (recorded_background &&
       *recorded_background < static_cast<std::uint64_t>(rt->pipeline->learning_frames())) {

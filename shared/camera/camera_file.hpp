@@ -63,9 +63,10 @@ struct Workcell {
   std::string robot_urdf;                        // resolved against the camera file's folder
   geo::Pose robot_base = geo::Pose::Identity();  // URDF root link -> world (rigid)
   // Optional: boxes no part of a person can enter (a solid pedestal, a space enclosed with ISO
-  // 13857 reach distances), inside the monitored volume, at most kMaxGuardedVolumes. The gateway's
-  // fusion does not count unknown space inside them (gateway/fusion/FUSION.md); level-5 cameras
-  // ignore them (their distance is then the smaller one: conservative).
+  // 13857 reach distances), inside the monitored volume, at most kMaxGuardedVolumes. Neither the
+  // gateway's fusion nor a level-5 camera counts occupied space inside them
+  // (shared/pipeline/guarded_distance.hpp, gateway/fusion/FUSION.md); declare the same boxes in
+  // the gateway's and the cameras' files.
   std::vector<geo::Aabb> guarded_volumes;
 };
 inline constexpr std::size_t kMaxGuardedVolumes = 8;

@@ -9,6 +9,7 @@
 
 #include "shared/pipeline/blind_layer.hpp"
 #include "shared/pipeline/cone_hull.hpp"
+#include "shared/pipeline/guarded_distance.hpp"
 #include "shared/pipeline/labelling.hpp"
 #include "shared/pipeline/lift.hpp"
 #include "shared/pipeline/object_summary.hpp"
@@ -63,7 +64,7 @@ struct CameraPipeline::Impl {
   };
 
   Impl(const cam::CameraModel& cam, const robot::KinematicModel& rob, const geo::Aabb& volume,
-       const PipelineCapacity& cap, const PipelineSettings& s)
+       const PipelineCapacity& cap, const PipelineSettings& s, std::span<const geo::Aabb> guards)
       : camera(cam),
         robot_model(rob),
         monitored(volume),
@@ -135,6 +136,11 @@ struct CameraPipeline::Impl {
       depth_learner.emplace(width, height, DepthLearnParams{});
     } else {
       colour_learner.emplace(width, height, ColourLearnParams{});
+    }
+    if (!guards.empty()) {
+      // The largest piece: a cone, or a static one (UnseenPiece: 12 planes, BlindPiece: 18). A
+      // larger one would overflow its clips: flagged, and bounded by its box (sound).
+      guarded = std::make_unique<GuardedDistance>(volume, guards, std::max(pcap, std::size_t{18}));
     }
   }
 
@@ -212,6 +218,10 @@ struct CameraPipeline::Impl {
   void tiled_cones(const ObjectRecord& rec, const DepthFrame* df, std::size_t& slot,
                    std::size_t& vertices, bool& overflow, bool& degraded);
   void distance(FrameResult& r, std::size_t hull_count, const robot::RobotGeometry& g);
+  // C.b over the first n pieces of hull_ptrs, outside the guarded volumes; degraded is set when
+  // a guard's clip overflowed or failed.
+  ZoneDistance occupied_distance(std::size_t n, bool detected_only, bool& degraded);
+  std::unique_ptr<GuardedDistance> guarded;  // null without guarded volumes
 
   static constexpr std::size_t kMaxOutsidePieces = kMaxUnseenPieces;
 
@@ -553,9 +563,12 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
     d.frame = r.info;
     return;
   }
-  const ZoneDistance zd =
-      minimum_distance(zone, std::span<const geo::Polytope* const>(hull_ptrs.data(), n),
-                       std::span<const wire::ObjectKind>(kinds.data(), n));
+  bool guard_degraded = false;
+  const ZoneDistance zd = occupied_distance(n, false, guard_degraded);
+  if (guard_degraded) {
+    r.info.flags |= wire::frame_flag::kDegraded;
+    d.frame = r.info;
+  }
   if (!zd.valid) {
     d.distance = 0.0f;
     r.info.flags |= wire::frame_flag::kDegraded;
@@ -590,9 +603,11 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
   d.flags |= wire::distance_flag::kUnseenSpaceClosest;
   // Unseen space is closest: the closest detected object too, for the gateway's plausibility
   // check (a camera's unseen space is no evidence of an object in another camera's shadow).
-  const ZoneDistance zdet =
-      minimum_distance(zone, std::span<const geo::Polytope* const>(hull_ptrs.data(), n),
-                       std::span<const wire::ObjectKind>(kinds.data(), n), true);
+  const ZoneDistance zdet = occupied_distance(n, true, guard_degraded);
+  if (guard_degraded) {
+    r.info.flags |= wire::frame_flag::kDegraded;
+    d.frame = r.info;
+  }
   if (!zdet.valid) return;  // keep the unseen point as the evidence (as before this field)
   if (zdet.object < 0) {
     d.detected_distance = kInf;
@@ -602,6 +617,33 @@ void CameraPipeline::Impl::distance(FrameResult& r, std::size_t hull_count,
   }
   d.detected_distance = std::max(down(zdet.distance), d.distance);
   d.detected_point = point(zdet.object_point);
+}
+
+ZoneDistance CameraPipeline::Impl::occupied_distance(std::size_t n, bool detected_only,
+                                                     bool& degraded) {
+  const auto all = std::span<const geo::Polytope* const>(hull_ptrs.data(), n);
+  const auto ks = std::span<const wire::ObjectKind>(kinds.data(), n);
+  const ZoneDistance plain = minimum_distance(zone, all, ks, detected_only);
+  if (!guarded || !plain.valid || plain.object < 0) return plain;
+  // Piece by piece: a piece's whole distance bounds its guarded one from below, so only pieces
+  // closer than the best so far are clipped.
+  ZoneDistance best;
+  best.objects = plain.objects;
+  for (std::size_t i = 0; i < n; ++i) {
+    ZoneDistance whole = minimum_distance(zone, all.subspan(i, 1), ks.subspan(i, 1), detected_only);
+    if (!whole.valid) return plain;  // cannot happen after the call above: keep the plain one
+    if (whole.object < 0 || whole.distance >= best.distance) continue;
+    whole.object = static_cast<int>(i);
+    const GuardedDistance::Result& g = guarded->distance(zone, *all[i], whole);
+    degraded = degraded || g.degraded;
+    if (g.outcome == GuardedDistance::Outcome::kInside) continue;
+    const ZoneDistance& z = g.outcome == GuardedDistance::Outcome::kClipped ? g.zd : whole;
+    if (z.distance < best.distance) {
+      best = z;
+      best.objects = plain.objects;
+    }
+  }
+  return best;
 }
 
 const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFrame* bf,
@@ -778,7 +820,8 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
 
 CameraPipeline::CameraPipeline(const cam::CameraModel& camera, const robot::KinematicModel& robot,
                                const geo::Aabb& monitored_volume, const PipelineCapacity& capacity,
-                               const PipelineSettings& settings) {
+                               const PipelineSettings& settings,
+                               std::span<const geo::Aabb> guarded_volumes) {
   const auto& in = camera.intrinsics;
   if (in.width <= 0 || in.height <= 0 || in.width > 65535 || in.height > 65535 || !(in.fx > 0) ||
       !(in.fy > 0)) {
@@ -793,7 +836,8 @@ CameraPipeline::CameraPipeline(const cam::CameraModel& camera, const robot::Kine
         ">= 1 and max_hull_vertices >= 4");
   }
   if (!valid_settings(settings)) throw std::invalid_argument("CameraPipeline: invalid settings");
-  impl_ = std::make_unique<Impl>(camera, robot, monitored_volume, capacity, settings);
+  impl_ =
+      std::make_unique<Impl>(camera, robot, monitored_volume, capacity, settings, guarded_volumes);
 }
 
 CameraPipeline::~CameraPipeline() = default;

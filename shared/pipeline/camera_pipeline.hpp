@@ -11,7 +11,8 @@
 //   level 4  A.d hull vertices              (the cone hull of each object)
 //   level 5  B.a + C.a/C.b minimum distance (robot virtual detection, safety zone, distance to
 //                                            every unknown object and to the space this camera
-//                                            cannot see; with the closest points)
+//                                            cannot see, outside the guarded volumes; with the
+//                                            closest points)
 //
 // Start-up (constructor, learn(), finish_learning()) allocates everything from the capacities;
 // configure() and process() never allocate. Not thread-safe: one pipeline thread owns it.
@@ -135,11 +136,13 @@ struct PipelineCounters {
 
 class CameraPipeline {
  public:
-  // Throws std::invalid_argument for invalid camera intrinsics, an empty monitored volume,
-  // capacities below their minimum, or invalid settings.
+  // guarded_volumes: the workcell's (guarded_distance.hpp); level 5 does not count occupied
+  // space inside them, as the gateway's fusion does not. Throws std::invalid_argument for
+  // invalid camera intrinsics, an empty monitored volume, capacities below their minimum,
+  // invalid settings, or a bad guarded volume.
   CameraPipeline(const cam::CameraModel& camera, const robot::KinematicModel& robot,
                  const geo::Aabb& monitored_volume, const PipelineCapacity& capacity,
-                 const PipelineSettings& settings);
+                 const PipelineSettings& settings, std::span<const geo::Aabb> guarded_volumes = {});
   ~CameraPipeline();
   CameraPipeline(const CameraPipeline&) = delete;
   CameraPipeline& operator=(const CameraPipeline&) = delete;

@@ -32,13 +32,13 @@ PipelineCapacity capacity_for(const SimCamera& cam) {
 }
 
 struct Rig {
-  explicit Rig(std::size_t camera, int level = 5)
+  explicit Rig(std::size_t camera, int level = 5, std::span<const geo::Aabb> guards = {})
       : world(sim::load_scenario(test::demo_scenario())), cam(world, camera) {
     PipelineSettings s;
     s.level = level;
-    pipe =
-        std::make_unique<CameraPipeline>(world.cameras()[camera], world.robot_model(),
-                                         world.scenario().monitored_volume, capacity_for(cam), s);
+    pipe = std::make_unique<CameraPipeline>(world.cameras()[camera], world.robot_model(),
+                                            world.scenario().monitored_volume, capacity_for(cam), s,
+                                            guards);
     const sim::Scene empty;
     for (int k = 0; !pipe->learning_done(); ++k) {
       cam.render(empty, world.scenario().seed,
@@ -97,6 +97,49 @@ TEST(CameraPipeline, Level5DistanceNeverExceedsTruthOnTheDemo) {
     EXPECT_GT(finite, 0) << "camera " << c;
     std::printf("camera %zu: level-5 distance / true distance at most %.3f\n", c, max_ratio);
   }
+}
+
+// Guarded volumes at level 5 (guarded_distance.hpp), as the gateway's fusion counts them: a
+// pedestal round the base of the demo robot (the person and the box stay outside it). Same
+// frames with and without it: never smaller, never above the simulator's truth, the closest
+// point never inside the guard, larger in some frames, and no heap per frame.
+TEST(CameraPipeline, Level5LeavesOutTheGuardedVolumes) {
+  const geo::Aabb guard[] = {geo::Aabb{{-0.8, -0.8, 0.0}, {0.8, 0.8, 0.5}}};
+  int frames = 0, larger = 0;
+  for (std::size_t c : {std::size_t{0}, std::size_t{1}, std::size_t{2}}) {
+    Rig open(c, 5);
+    Rig guarded(c, 5, guard);
+    const double fps = open.cam.fps();
+    long long allocations = 0;
+    for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(20 * fps); k += (c < 2 ? 10 : 30)) {
+      const double d_open = open.step(k).distance.distance;
+      const FrameResult* rp = nullptr;
+      {
+        const vigil::test::AllocationScope scope;
+        rp = &guarded.step(k);
+        allocations += scope.count();
+      }
+      const FrameResult& r = *rp;
+      ASSERT_TRUE(r.ok);
+      const wire::MinimumDistance& d = r.distance;
+      const double truth = guarded.world.truth().min_distance_m;
+      ++frames;
+      EXPECT_GE(d.distance, d_open) << "camera " << c << " frame " << k;
+      EXPECT_LE(d.distance, truth + 1e-6) << "camera " << c << " frame " << k;
+      EXPECT_GE(d.detected_distance, d.distance);
+      if (std::isfinite(d.distance)) {
+        const geo::Vec3 p(d.object_point.x, d.object_point.y, d.object_point.z);
+        const double depth = std::min({p.x() - guard[0].min.x(), guard[0].max.x() - p.x(),
+                                       p.y() - guard[0].min.y(), guard[0].max.y() - p.y(),
+                                       p.z() - guard[0].min.z(), guard[0].max.z() - p.z()});
+        EXPECT_LE(depth, 1e-3) << "camera " << c << " frame " << k << ": closest point inside";
+      }
+      larger += d.distance > d_open + 0.01;
+    }
+    EXPECT_EQ(allocations, 0) << "camera " << c;
+  }
+  std::printf("level 5 with a guarded base: larger by > 1 cm in %d of %d frames\n", larger, frames);
+  EXPECT_GT(larger, 0) << "the guard never mattered: the test proves little";
 }
 
 // The closest detected object (for the gateway's plausibility check) in every frame: the

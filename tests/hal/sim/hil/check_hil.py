@@ -16,7 +16,7 @@ the scenario's own claim (--expect):
               lost messages, each level change shows in the frames it uses within 1.5 s, and
               no cycle is unsafe
   guarded     with --guard BOX (the scenario copied with that guarded volume, FUSION.md): no
-              cycle is unsafe, and no fused closest object point lies inside the guard
+              cycle is unsafe, and no closest object point (fused or level 5) lies inside it
 
 Runs on vigil-hil's default lockstep clock (deterministic, any build), or with --realtime on the
 wall clock. Exit status 0 when all checks pass; the failures are printed.
@@ -221,15 +221,16 @@ def scenario_with_guard(scenario, box, out):
 
 
 def check_guarded(cycles, box, fails, tol=1e-3):
-    """The fusion counts an unknown piece only by its part outside the guard, so its closest
-    object point is never inside it (level-5 cameras do not know guards: their cycles are not
-    checked). Counted: how often the point lies on the guard's surface, where the guard held
-    the distance."""
+    """The fusion counts an unknown piece only by its part outside the guard, and so does a
+    level-5 camera (vigil-cam reads the guard from the same scenario), so the closest object
+    point is never inside it. Counted: how often it lies on the guard's surface, where the guard
+    held the distance."""
     lo, hi = box[:3], box[3:]
     checked = on_surface = 0
     for c in cycles:
         p = c.get("object_point")
-        if c["t"] < 0 or c["source"] != "fused" or c["distance_m"] is None or p is None:
+        if c["t"] < 0 or c["source"] not in ("fused", "level5") or c["distance_m"] is None \
+                or p is None:
             continue
         checked += 1
         depth = min(min(p[i] - lo[i], hi[i] - p[i]) for i in range(3))
@@ -238,10 +239,10 @@ def check_guarded(cycles, box, fails, tol=1e-3):
                          f"{depth:.3f} m inside the guard")
         elif depth > -0.01:
             on_surface += 1
-    print(f"guard {box}: {checked} fused cycles checked, closest point on its surface in "
+    print(f"guard {box}: {checked} cycles checked, closest point on its surface in "
           f"{on_surface}")
     if checked < 50:
-        fails.append(f"only {checked} fused cycles with a closest point to check")
+        fails.append(f"only {checked} cycles with a closest point to check")
 
 
 def check_faults(cycles, faults_text, camera_ids, fails):
