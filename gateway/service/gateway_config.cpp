@@ -51,6 +51,31 @@ GatewayCamera parse_camera(const YamlNode& n, const std::string& directory,
   return c;
 }
 
+bool same_box(const geo::Aabb& a, const geo::Aabb& b) {
+  return (a.min - b.min).cwiseAbs().maxCoeff() <= 1e-9 &&
+         (a.max - b.max).cwiseAbs().maxCoeff() <= 1e-9;
+}
+
+// A camera file's own workcell is what its pipeline cuts its pieces to, renders the robot in and
+// leaves out at level 5; it must be the gateway's. A smaller monitored volume, another robot base
+// or a guard the gateway lacks would make the camera's pieces or distance disagree with the
+// fusion's, silently.
+void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const cam::Workcell& w) {
+  if (!c.file.workcell) return;
+  const cam::Workcell& cw = *c.file.workcell;
+  const auto differs = [&](const char* key) {
+    entry.fail_member(
+        "file", c.file.path + ": workcell." + key + " differs from the gateway's workcell." + key);
+  };
+  if (!same_box(cw.monitored_volume, w.monitored_volume)) differs("monitored_volume");
+  if ((cw.robot_base.matrix() - w.robot_base.matrix()).cwiseAbs().maxCoeff() > 1e-9)
+    differs("robot_base");
+  bool same_guards = cw.guarded_volumes.size() == w.guarded_volumes.size();
+  for (std::size_t i = 0; same_guards && i < cw.guarded_volumes.size(); ++i)
+    same_guards = same_box(cw.guarded_volumes[i], w.guarded_volumes[i]);
+  if (!same_guards) differs("guarded_volumes");
+}
+
 ControllerConfig parse_controller(const YamlNode& n, const std::string& directory) {
   n.expect_keys({"transport", "device", "bitrate", "candump", "receive_timeout_s"});
   ControllerConfig c;
@@ -109,6 +134,7 @@ GatewayConfig from_root(const YamlNode& root, const std::string& source_name,
   const YamlNode cams = root.get("cameras");
   for (const YamlNode& c : cams.items(1, 64)) {
     GatewayCamera cam = parse_camera(c, directory, default_board);
+    check_same_workcell(c, cam, g.workcell);
     if (cam.file.node_id == g.node_id) {
       c.fail_member("file", "camera node_id " + std::to_string(cam.file.node_id) +
                                 " is the gateway's node_id");

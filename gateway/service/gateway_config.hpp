@@ -14,7 +14,9 @@
 //     guarded_volumes:            # optional: boxes no part of a person can enter (a solid
 //       - {min: [-0.6, -0.6, 0], max: [0.6, 0.6, 0.5]}   # pedestal); FUSION.md
 //   camera_board: ../boards/sim-host/board.yaml   # the cameras' board: capacities, datagram size
-//   cameras:                      # camera files: calibration, node id, type, frame rate, level
+//   cameras:                      # camera files: calibration, node id, type, frame rate, level;
+//                                 # a camera file's own workcell (monitored volume, robot base,
+//                                 # guarded volumes) must be the one above: else an error
 //     - {file: cams/pmd1.yaml, level: 5}   # level overrides the camera file's; `board` the
 //                                          # camera_board for this camera
 //     - {file: cams/col1.yaml, level: 0, learn_background_at_start: true}

@@ -225,6 +225,12 @@ void write_sidecar_header(std::FILE* f, const std::filesystem::path& p, const Re
       print(f, p, "    - [%s, %s, %s, %s]\n", num(b(r, 0)).c_str(), num(b(r, 1)).c_str(),
             num(b(r, 2)).c_str(), num(b(r, 3)).c_str());
     }
+    if (!o.workcell->guarded_volumes.empty()) print(f, p, "  guarded_volumes:\n");
+    for (const geo::Aabb& g : o.workcell->guarded_volumes) {
+      print(f, p, "    - {min: [%s, %s, %s], max: [%s, %s, %s]}\n", num(g.min.x()).c_str(),
+            num(g.min.y()).c_str(), num(g.min.z()).c_str(), num(g.max.x()).c_str(),
+            num(g.max.y()).c_str(), num(g.max.z()).c_str());
+    }
   }
   print(f, p, "files:  # per-frame file kinds; names in frames[].files\n");
   if (pmd) {

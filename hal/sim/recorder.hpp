@@ -58,6 +58,7 @@ struct RecordedWorkcell {
   geo::Aabb monitored_volume;
   std::filesystem::path robot_urdf;
   geo::Pose robot_base = geo::Pose::Identity();
+  std::vector<geo::Aabb> guarded_volumes;  // the scenario's (written only when there are some)
 };
 
 struct RecorderOptions {

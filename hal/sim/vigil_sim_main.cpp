@@ -256,7 +256,8 @@ int run(const Options& opt, sim::Scenario scenario) {
     ro.seed = sc.seed;
     for (const auto& o : sc.objects)
       ro.object_ids.push_back(o.id);
-    ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world};
+    ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world,
+                                        sc.guarded_volumes};
     recorder = std::make_unique<sim::Recorder>(*opt.record, std::move(rc), std::move(ro));
   }
 

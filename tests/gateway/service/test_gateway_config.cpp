@@ -57,20 +57,80 @@ TEST(GatewayConfig, ReadsTheExample) {
   EXPECT_TRUE(g.workcell.guarded_volumes.empty());  // optional
 }
 
-// Guarded volumes (gateway/fusion/FUSION.md) are read with the workcell, checked against it.
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A copy of the example's camera file `name` (cameras/NAME.yaml) in the test's temporary folder,
+// its URDF path made absolute and `edit` applied (from -> to, or appended when from is empty);
+// returns its path.
+std::string camera_copy(const std::string& name, const std::string& from, const std::string& to) {
+  std::string text = read_text(kDir + "/cameras/" + name + ".yaml");
+  text = replace(text, "robot_urdf: \"../../../../../shared",
+                 "robot_urdf: \"" + std::string(VIGIL_SOURCE_DIR) + "/shared");
+  text = from.empty() ? text + to : replace(text, from, to);
+  // Per test: CTest runs the tests of this file in parallel processes.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string path = ::testing::TempDir() + "vigil_gw_cfg_" + test + "_" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const std::string kGuard = "    - {min: [-0.45, -0.35, 0], max: [0.35, 0.35, 0.45]}\n";
+
+// The example with both camera files replaced by copies (edited as camera_copy).
+std::string with_cameras(const std::string& text, const std::string& from, const std::string& to) {
+  std::string t = replace(text, "cameras/pmd1.yaml", camera_copy("pmd1", from, to));
+  return replace(t, "cameras/col1.yaml", camera_copy("col1", from, to));
+}
+
+// Guarded volumes (gateway/fusion/FUSION.md) are read with the workcell, checked against it, and
+// must be the cameras' own (their level-5 distance leaves the same boxes out).
 TEST(GatewayConfig, GuardedVolumes) {
   const std::string base = "robot_base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]";
   const std::string guarded = replace(
-      good_text(), base,
-      base + "\n  guarded_volumes:\n    - {min: [-0.45, -0.35, 0], max: [0.35, 0.35, 0.45]}");
-  const GatewayConfig g = parse_gateway_config(guarded, "gw.yaml", kDir);
+      good_text(), base, base + "\n  guarded_volumes:\n" + kGuard.substr(0, kGuard.size() - 1));
+  const std::string both = with_cameras(guarded, "", "  guarded_volumes:\n" + kGuard);
+  const GatewayConfig g = parse_gateway_config(both, "gw.yaml", kDir);
   ASSERT_EQ(g.workcell.guarded_volumes.size(), 1u);
   EXPECT_DOUBLE_EQ(g.workcell.guarded_volumes[0].max.z(), 0.45);
+  ASSERT_EQ(g.cameras[0].file.workcell->guarded_volumes.size(), 1u);
   EXPECT_NE(
-      error_of(replace(guarded, "0.45]}", "3.5]}"))
+      error_of(replace(both, "0.45]}", "3.5]}"))
           .find("gw.yaml:10: workcell.guarded_volumes[0]: must lie inside the monitored volume"),
       std::string::npos)
-      << error_of(replace(guarded, "0.45]}", "3.5]}"));
+      << error_of(replace(both, "0.45]}", "3.5]}"));
+}
+
+// A camera file's workcell that is not the gateway's is refused, naming the camera entry, the
+// camera file and the key: the gateway alone guarded, the camera alone guarded, another box, a
+// smaller monitored volume, another robot base.
+TEST(GatewayConfig, CameraWorkcellsMustBeTheGateways) {
+  const std::string base = "robot_base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]";
+  const std::string guarded = replace(
+      good_text(), base, base + "\n  guarded_volumes:\n" + kGuard.substr(0, kGuard.size() - 1));
+  struct Case {
+    std::string gateway, from, to, key;
+  };
+  const Case cases[] = {
+      {guarded, "", "", "guarded_volumes"},
+      {good_text(), "", "  guarded_volumes:\n" + kGuard, "guarded_volumes"},
+      {guarded, "", "  guarded_volumes:\n    - {min: [-0.45, -0.35, 0], max: [0.35, 0.35, 0.5]}\n",
+       "guarded_volumes"},
+      {good_text(), "max: [2, 2, 3]", "max: [2, 2, 2.5]", "monitored_volume"},
+      {good_text(), "    - [1, 0, 0, 0]\n", "    - [1, 0, 0, 0.1]\n", "robot_base"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(with_cameras(c.gateway, c.from, c.to));
+    EXPECT_NE(e.find("cameras[0].file: "), std::string::npos) << c.key << ": " << e;
+    EXPECT_NE(
+        e.find("_pmd1.yaml: workcell." + c.key + " differs from the gateway's workcell." + c.key),
+        std::string::npos)
+        << c.key << ": " << e;
+  }
 }
 
 TEST(GatewayConfig, ErrorsNameFileLineKeyAndReason) {

@@ -110,9 +110,17 @@ def main():
     # cycles leave it the time; the speed-limit cadence is not what this test is about.
     cfg = cfg.replace("cycle_s: 0.01\n", "cycle_s: 0.1\n")
     cfg = re.sub(r"controller:\n(  .*\n)+", "controller:\n  transport: socketcan\n  device: test-can\n", cfg)
-    # A guarded pedestal round the base (FUSION.md): the view must draw it (green).
-    cfg = cfg.replace("camera_board:", "  guarded_volumes:\n    - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}\n"
-                      "camera_board:", 1)
+    # A guarded pedestal round the base (FUSION.md): the view must draw it (green). The camera
+    # file declares it too (the gateway refuses a camera whose workcell is not its own): a copy
+    # with its URDF path made absolute.
+    guard = "  guarded_volumes:\n    - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}\n"
+    cfg = cfg.replace("camera_board:", guard + "camera_board:", 1)
+    cam_text = open(os.path.join(cfg_dir, "cameras", "pmd1.yaml")).read()
+    cam_text = cam_text.replace('robot_urdf: "../../../../../', 'robot_urdf: "' + src + "/")
+    assert 'robot_urdf: "' + src in cam_text and cam_text.endswith("\n"), cam_text
+    cam_copy = os.path.join(work, "pmd1.yaml")
+    open(cam_copy, "w").write(cam_text + guard)
+    cfg = cfg.replace(cfg_dir + "/cameras/pmd1.yaml", cam_copy)
     assert "level: 3}" in cfg and "col1" not in cfg and "transport: socketcan" in cfg, cfg
     assert "guarded_volumes:" in cfg, cfg
     assert "cycle_s: 0.1\n" in cfg, cfg

@@ -80,7 +80,8 @@ std::vector<std::vector<Recorded>> record(const fs::path& dir, const std::vector
   ro.truth = truth;
   ro.seed = world.scenario().seed;
   const sim::Scenario& sc = world.scenario();
-  ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world};
+  ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, sc.robot.urdf, sc.robot.base_to_world,
+                                      sc.guarded_volumes};
   sim::Recorder recorder(dir, cams, ro);
   std::vector<std::vector<Recorded>> out(ids.size());
   for (int k = 0; k < background + frames; ++k) {

@@ -46,7 +46,7 @@ RunFiles write_run_files(const sim::Scenario& sc, const std::filesystem::path& d
   ro.scenario = sc.source;
   ro.seed = sc.seed;
   ro.workcell = sim::RecordedWorkcell{sc.monitored_volume, std::filesystem::absolute(sc.robot.urdf),
-                                      sc.robot.base_to_world};
+                                      sc.robot.base_to_world, sc.guarded_volumes};
   {
     // Headers only: no frames, so no frame_count (finish() is not called).
     sim::Recorder rec(dir / "cameras", std::move(cams), std::move(ro));

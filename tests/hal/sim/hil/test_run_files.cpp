@@ -1,5 +1,6 @@
-// The gateway configuration vigil-hil writes for a run: read back with the workcell parser the
-// gateway uses, a scenario's guarded volumes arrive unchanged (and none when it has none).
+// The gateway configuration and camera files vigil-hil writes for a run: read back with the
+// parsers the gateway uses, a scenario's guarded volumes arrive unchanged in both (and none when
+// it has none): the gateway refuses a camera file whose workcell is not its own.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -50,6 +51,28 @@ TEST(RunFiles, GatewayConfigCarriesTheScenariosGuardedVolumes) {
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(w.guarded_volumes[i].min, guarded.guarded_volumes[i].min) << i;
     EXPECT_EQ(w.guarded_volumes[i].max, guarded.guarded_volumes[i].max) << i;
+  }
+}
+
+TEST(RunFiles, CameraFilesCarryTheScenariosGuardedVolumes) {
+  sim::test_util::TempDir dir("vigil_test_run_files_cams_");
+  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
+  std::string text = demo_text();
+  const auto at = text.find(mv);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + mv.size(),
+              "\nguarded_volumes:\n  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}");
+  const sim::Scenario guarded = sim::parse_scenario(text, "demo.yaml", kScenarios);
+  write_run_files(guarded, dir.path(),
+                  std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml", 7700);
+  for (const auto& c : guarded.cameras) {
+    const cam::CameraFile f =
+        cam::load_camera_file((dir.path() / "cameras" / c.id / "camera.yaml").string());
+    ASSERT_TRUE(f.workcell.has_value()) << c.id;
+    ASSERT_EQ(f.workcell->guarded_volumes.size(), 1u) << c.id;
+    EXPECT_EQ(f.workcell->guarded_volumes[0].min, guarded.guarded_volumes[0].min) << c.id;
+    EXPECT_EQ(f.workcell->guarded_volumes[0].max, guarded.guarded_volumes[0].max) << c.id;
+    EXPECT_EQ(f.workcell->monitored_volume.max, guarded.monitored_volume.max) << c.id;
   }
 }
 
