@@ -141,6 +141,7 @@ struct CameraPipeline::Impl {
       // The largest piece: a cone, or a static one (UnseenPiece: 12 planes, BlindPiece: 18). A
       // larger one would overflow its clips: flagged, and bounded by its box (sound).
       guarded = std::make_unique<GuardedDistance>(volume, guards, std::max(pcap, std::size_t{18}));
+      guard_kinds.assign(kinds.size(), wire::ObjectKind::kDetected);
     }
   }
 
@@ -221,7 +222,8 @@ struct CameraPipeline::Impl {
   // C.b over the first n pieces of hull_ptrs, outside the guarded volumes; degraded is set when
   // a guard's clip overflowed or failed.
   ZoneDistance occupied_distance(std::size_t n, bool detected_only, bool& degraded);
-  std::unique_ptr<GuardedDistance> guarded;  // null without guarded volumes
+  std::unique_ptr<GuardedDistance> guarded;   // null without guarded volumes
+  std::vector<wire::ObjectKind> guard_kinds;  // occupied_distance: kinds, guarded pieces masked
 
   static constexpr std::size_t kMaxOutsidePieces = kMaxUnseenPieces;
 
@@ -625,24 +627,29 @@ ZoneDistance CameraPipeline::Impl::occupied_distance(std::size_t n, bool detecte
   const auto ks = std::span<const wire::ObjectKind>(kinds.data(), n);
   const ZoneDistance plain = minimum_distance(zone, all, ks, detected_only);
   if (!guarded || !plain.valid || plain.object < 0) return plain;
-  // Piece by piece: a piece's whole distance bounds its guarded one from below, so only pieces
-  // closer than the best so far are clipped.
-  ZoneDistance best;
-  best.objects = plain.objects;
+  // A guard only raises the distance of a piece that meets it: when the closest piece meets
+  // none, it stays the closest.
+  if (!guarded->meets(all[static_cast<std::size_t>(plain.object)]->bounds())) return plain;
+  // Else the pieces that meet no guard at once (the others masked as kRobot, which the query
+  // skips), then those that do one by one, clipped only while closer than the best so far.
+  const auto masked = std::span<wire::ObjectKind>(guard_kinds.data(), n);
+  for (std::size_t i = 0; i < n; ++i)
+    masked[i] = guarded->meets(all[i]->bounds()) ? wire::ObjectKind::kRobot : ks[i];
+  ZoneDistance best = minimum_distance(zone, all, masked, detected_only);
+  if (!best.valid) return plain;  // cannot happen after the call above: keep the plain one
   for (std::size_t i = 0; i < n; ++i) {
+    if (masked[i] != wire::ObjectKind::kRobot || ks[i] == wire::ObjectKind::kRobot) continue;
     ZoneDistance whole = minimum_distance(zone, all.subspan(i, 1), ks.subspan(i, 1), detected_only);
-    if (!whole.valid) return plain;  // cannot happen after the call above: keep the plain one
+    if (!whole.valid) return plain;
     if (whole.object < 0 || whole.distance >= best.distance) continue;
     whole.object = static_cast<int>(i);
     const GuardedDistance::Result& g = guarded->distance(zone, *all[i], whole);
     degraded = degraded || g.degraded;
     if (g.outcome == GuardedDistance::Outcome::kInside) continue;
     const ZoneDistance& z = g.outcome == GuardedDistance::Outcome::kClipped ? g.zd : whole;
-    if (z.distance < best.distance) {
-      best = z;
-      best.objects = plain.objects;
-    }
+    if (z.distance < best.distance) best = z;
   }
+  best.objects = plain.objects;
   return best;
 }
 

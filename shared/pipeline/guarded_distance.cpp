@@ -59,6 +59,13 @@ GuardedDistance::GuardedDistance(const geo::Aabb& monitored, std::span<const geo
 
 GuardedDistance::~GuardedDistance() = default;
 
+bool GuardedDistance::meets(const geo::Aabb& b) const {
+  for (const Guard& g : guards_) {
+    if (g.box.intersects(b)) return true;
+  }
+  return false;
+}
+
 const GuardedDistance::Result& GuardedDistance::distance(const SafetyZone& zone,
                                                          const geo::Polytope& piece,
                                                          const ZoneDistance& whole) {

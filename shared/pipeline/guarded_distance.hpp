@@ -33,6 +33,8 @@ class GuardedDistance {
 
   bool empty() const { return guards_.empty(); }
   std::size_t size() const { return guards_.size(); }
+  // Whether a box (a piece's bounds) meets a guard: only such a piece's distance can change.
+  bool meets(const geo::Aabb& b) const;
 
   enum class Outcome : std::uint8_t {
     kWhole,    // no guard removed anything: the whole piece counts (zd = the caller's)

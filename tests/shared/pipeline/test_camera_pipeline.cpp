@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "shared/pipeline/camera_pipeline.hpp"
+#include "shared/pipeline/guarded_distance.hpp"
 #include "shared/pipeline/level_payload.hpp"
 #include "shared/pipeline/safety_distance.hpp"
 #include "shared/robot/kinematic_model.hpp"
@@ -135,6 +136,30 @@ TEST(CameraPipeline, Level5LeavesOutTheGuardedVolumes) {
         EXPECT_LE(depth, 1e-3) << "camera " << c << " frame " << k << ": closest point inside";
       }
       larger += d.distance > d_open + 0.01;
+      // The closest detected object against a plain loop over the frame's detected hulls, each
+      // whole or, where it meets the guard, by its part outside it (the pipeline masks and
+      // prunes; this does not).
+      robot::LinkPoses poses;
+      robot::RobotGeometry geom;
+      ASSERT_TRUE(robot::forward_kinematics(guarded.world.robot_model(),
+                                            guarded.world.joint_state(), poses));
+      ASSERT_TRUE(robot::world_geometry(guarded.world.robot_model(), poses, geom));
+      SafetyZone zone;
+      ASSERT_TRUE(build_safety_zone(geom, 0.0, zone));
+      GuardedDistance oracle(guarded.world.scenario().monitored_volume, guard, 256);
+      const Occupancy& occ = guarded.pipe->occupancy();
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < occ.hulls.size(); ++i) {
+        if (occ.kinds[i] != wire::ObjectKind::kDetected || occ.hulls[i]->empty()) continue;
+        const ZoneDistance one = minimum_distance(zone, std::span(&occ.hulls[i], 1));
+        const GuardedDistance::Result& g = oracle.distance(zone, *occ.hulls[i], one);
+        if (g.outcome != GuardedDistance::Outcome::kInside) best = std::min(best, g.zd.distance);
+      }
+      if (std::isfinite(best)) {
+        EXPECT_NEAR(d.detected_distance, best, 1e-4) << "camera " << c << " frame " << k;
+      } else {
+        EXPECT_NE(d.flags & wire::distance_flag::kNoDetectedObject, 0) << "camera " << c;
+      }
     }
     EXPECT_EQ(allocations, 0) << "camera " << c;
   }
