@@ -420,7 +420,7 @@ void Fusion::Impl::leaf(const geo::Polytope& piece, const pipeline::ZoneDistance
     const pipeline::GuardedDistance::Result& g = guards.distance(*zone, piece, zd);
     n.clips += g.clips;
     n.clips_empty += g.clips_empty;
-    n.distance_queries += g.clips - g.clips_empty;
+    n.distance_queries += g.queries;
     budget_used += g.clips;  // the guard's clips count like the search's
     report.degraded = report.degraded || g.degraded;
     if (g.outcome == pipeline::GuardedDistance::Outcome::kInside) {

@@ -27,7 +27,7 @@ struct GuardedDistance::Storage {
 
 GuardedDistance::GuardedDistance(const geo::Aabb& monitored, std::span<const geo::Aabb> guards,
                                  std::size_t max_piece_planes)
-    : scratch_(2 * (max_piece_planes + 12) + 8, max_piece_planes + 12) {
+    : monitored_(monitored), scratch_(2 * (max_piece_planes + 12) + 8, max_piece_planes + 12) {
   const std::size_t planes = max_piece_planes + 6;
   clip_ = std::make_unique<Storage>(planes, 2 * planes + 8);
   part_ = std::make_unique<Storage>(planes, 2 * planes + 8);
@@ -73,8 +73,14 @@ const GuardedDistance::Result& GuardedDistance::distance(const SafetyZone& zone,
   r = Result{};
   r.zd = whole;
   const geo::Aabb pb = piece.bounds();
+  // Inside a guard: exact for the piece's part in the volume, since a polytope is inside a box
+  // iff its bounding box is (and the part of a piece in the volume lies in pb n M).
+  geo::Aabb in_volume = pb;
+  in_volume.min = in_volume.min.cwiseMax(monitored_.min);
+  in_volume.max = in_volume.max.cwiseMin(monitored_.max);
+  const bool meets_volume = (in_volume.min.array() <= in_volume.max.array()).all();
   for (const Guard& g : guards_) {
-    if (inside(pb, g.box)) {
+    if (meets_volume && inside(in_volume, g.box)) {
       r.outcome = Outcome::kInside;
       return r;
     }
@@ -103,6 +109,7 @@ const GuardedDistance::Result& GuardedDistance::distance(const SafetyZone& zone,
         }
       }
       const geo::Polytope* one[] = {&clip_->poly};
+      ++r.queries;
       const ZoneDistance zo = minimum_distance(zone, one);
       const double dz = zo.valid ? zo.distance : 0.0;
       if (dz < dg) {

@@ -47,12 +47,15 @@ class GuardedDistance {
     const geo::Polytope* part = nullptr;  // kClipped: the counted part, valid until the next call
     std::size_t clips = 0;                // clips done (for a caller's budget)
     std::size_t clips_empty = 0;
-    bool degraded = false;  // a clip overflowed (its bounding box was used) or failed
+    std::size_t queries = 0;  // distance queries on clipped parts
+    bool degraded = false;    // a clip overflowed (its bounding box was used) or failed
   };
 
-  // The distance from zone to piece minus the guards. whole: the distance to the whole piece
-  // (a lower bound for every part). A flat piece on a guard's boundary, or a failed clip, keeps
-  // the whole piece for that guard. O(guards x 6) clips and GJK queries at most. No heap.
+  // The distance from zone to piece minus the guards, within the monitored volume (a piece may
+  // reach beyond it, e.g. a camera's cone below the floor: that part does not count, as in the
+  // fusion, whose pieces are cut to the volume). whole: the distance to the whole piece (a lower
+  // bound for every part). A flat piece on a guard's boundary, or a failed clip, keeps the whole
+  // piece for that guard. O(guards x 6) clips and GJK queries at most. No heap.
   const Result& distance(const SafetyZone& zone, const geo::Polytope& piece,
                          const ZoneDistance& whole);
 
@@ -63,6 +66,7 @@ class GuardedDistance {
   };
   struct Storage;
   std::vector<Guard> guards_;
+  geo::Aabb monitored_;
   geo::ClipScratch scratch_;
   std::unique_ptr<Storage> clip_, part_, best_;  // a clip; this guard's closest; the counted
   Result result_;

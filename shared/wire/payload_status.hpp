@@ -27,7 +27,8 @@ struct MinimumDistance {
   Point3f robot_point;      // closest point on the robot's safety zone (workcell frame, metres)
   Point3f object_point;     // closest occupied point (workcell frame, metres)
   std::uint16_t flags = 0;  // distance_flag bits
-  std::uint16_t object_count = 0;  // unknown objects the minimum was taken over
+  std::uint16_t object_count = 0;  // unknown objects the minimum was taken over (with guarded
+                                   // volumes: also those found inside them)
   // The closest *detected* unknown object alone (unseen space left out): what the gateway's
   // plausibility check (principle 2) compares with other cameras' shadows; a camera's unseen
   // space is no evidence of an object. >= distance; +inf exactly when kNoDetectedObject is set

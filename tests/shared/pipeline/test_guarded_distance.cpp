@@ -78,6 +78,20 @@ TEST(GuardedDistance, InsideTouchingAndApart) {
   EXPECT_EQ(ra.clips, 0u);
 }
 
+// A camera's cone reaches below the floor (beyond the monitored volume); its part in the volume
+// lies in the pedestal, which stands on the floor: nothing of it counts, as in the fusion, whose
+// pieces are cut to the volume.
+TEST(GuardedDistance, OnlyThePartInTheMonitoredVolumeCounts) {
+  const SafetyZone zone = sphere({0, 0, 1.2}, 0.3);
+  const geo::Aabb pedestal{{-0.5, -0.5, 0}, {0.5, 0.5, 0.6}};
+  GuardedDistance g(kVolume, std::span(&pedestal, 1), 6);
+  const Piece below(geo::Aabb{{-0.4, -0.4, -0.5}, {0.4, 0.4, 0.3}});
+  EXPECT_EQ(g.distance(zone, below.poly, whole(zone, below.poly)).outcome, Outcome::kInside);
+  // Wholly outside the volume: not claimed inside a guard (counted as given).
+  const Piece away(geo::Aabb{{-0.4, -0.4, -0.5}, {0.4, 0.4, -0.1}});
+  EXPECT_NE(g.distance(zone, away.poly, whole(zone, away.poly)).outcome, Outcome::kInside);
+}
+
 // Two guards covering a slab between them: the larger single-guard distance, in either order.
 TEST(GuardedDistance, SeveralGuardsGiveTheLargestBoundInAnyOrder) {
   const SafetyZone zone = sphere({0, 0, 1.2}, 0.3);
