@@ -1,7 +1,10 @@
 // Reading the gateway configuration (see gateway_config.hpp).
 #include "gateway/service/gateway_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string_view>
 
@@ -56,12 +59,26 @@ bool same_box(const geo::Aabb& a, const geo::Aabb& b) {
          (a.max - b.max).cwiseAbs().maxCoeff() <= 1e-9;
 }
 
-// A camera file's own workcell is what its pipeline cuts its pieces to, renders the robot in and
-// leaves out at level 5; it must be the gateway's. A smaller monitored volume, another robot base
-// or a guard the gateway lacks would make the camera's pieces or distance disagree with the
-// fusion's, silently.
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec) && !ec)
+    return true;
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  if (!fa || !fb) return false;
+  return std::equal(std::istreambuf_iterator<char>(fa), std::istreambuf_iterator<char>(),
+                    std::istreambuf_iterator<char>(fb), std::istreambuf_iterator<char>());
+}
+
+// A camera file's own workcell is what its pipeline cuts its pieces to, renders the robot from
+// and leaves out at level 5; it must be the gateway's. A smaller monitored volume, another robot
+// or base, or a guard the gateway lacks would make the camera's pieces or distance disagree with
+// the fusion's, silently. The guards as a set: their order does not matter.
 void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const cam::Workcell& w) {
-  if (!c.file.workcell) return;
+  if (!c.file.workcell) {
+    entry.fail_member("file", c.file.path +
+                                  ": no workcell block (the gateway checks that the camera's is "
+                                  "its own)");
+  }
   const cam::Workcell& cw = *c.file.workcell;
   const auto differs = [&](const char* key) {
     entry.fail_member(
@@ -70,9 +87,15 @@ void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const ca
   if (!same_box(cw.monitored_volume, w.monitored_volume)) differs("monitored_volume");
   if ((cw.robot_base.matrix() - w.robot_base.matrix()).cwiseAbs().maxCoeff() > 1e-9)
     differs("robot_base");
+  if (!same_file(cw.robot_urdf, w.robot_urdf)) differs("robot_urdf");
   bool same_guards = cw.guarded_volumes.size() == w.guarded_volumes.size();
-  for (std::size_t i = 0; same_guards && i < cw.guarded_volumes.size(); ++i)
-    same_guards = same_box(cw.guarded_volumes[i], w.guarded_volumes[i]);
+  const auto within = [](const std::vector<geo::Aabb>& from, const std::vector<geo::Aabb>& in) {
+    return std::all_of(from.begin(), from.end(), [&](const geo::Aabb& a) {
+      return std::any_of(in.begin(), in.end(), [&](const geo::Aabb& b) { return same_box(a, b); });
+    });
+  };
+  same_guards = same_guards && within(cw.guarded_volumes, w.guarded_volumes) &&
+                within(w.guarded_volumes, cw.guarded_volumes);
   if (!same_guards) differs("guarded_volumes");
 }
 

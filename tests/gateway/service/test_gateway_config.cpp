@@ -71,7 +71,11 @@ std::string camera_copy(const std::string& name, const std::string& from, const 
   std::string text = read_text(kDir + "/cameras/" + name + ".yaml");
   text = replace(text, "robot_urdf: \"../../../../../shared",
                  "robot_urdf: \"" + std::string(VIGIL_SOURCE_DIR) + "/shared");
-  text = from.empty() ? text + to : replace(text, from, to);
+  if (from == "<cut workcell>") {
+    text = text.substr(0, text.find("workcell:"));
+  } else {
+    text = from.empty() ? text + to : replace(text, from, to);
+  }
   // Per test: CTest runs the tests of this file in parallel processes.
   const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
   const std::string path = ::testing::TempDir() + "vigil_gw_cfg_" + test + "_" + name + ".yaml";
@@ -107,11 +111,21 @@ TEST(GatewayConfig, GuardedVolumes) {
 
 // A camera file's workcell that is not the gateway's is refused, naming the camera entry, the
 // camera file and the key: the gateway alone guarded, the camera alone guarded, another box, a
-// smaller monitored volume, another robot base.
+// smaller monitored volume, another robot base, another robot model, no workcell at all. The
+// same guards in another order, and the same URDF at another path, are the same workcell.
 TEST(GatewayConfig, CameraWorkcellsMustBeTheGateways) {
   const std::string base = "robot_base: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]";
   const std::string guarded = replace(
       good_text(), base, base + "\n  guarded_volumes:\n" + kGuard.substr(0, kGuard.size() - 1));
+  // The URDF at another path, as it is and with one link renamed.
+  const std::string source_urdf =
+      std::string(VIGIL_SOURCE_DIR) + "/shared/robot/urdf/staubli_rx160.urdf";
+  const std::string urdf = read_text(source_urdf);
+  const std::string prefix = ::testing::TempDir() + "vigil_gw_cfg_workcells_";
+  std::ofstream(prefix + "same.urdf") << urdf;
+  const auto link = urdf.find("<link name=\"");
+  ASSERT_NE(link, std::string::npos);
+  std::ofstream(prefix + "other.urdf") << std::string(urdf).insert(link + 12, "x");
   struct Case {
     std::string gateway, from, to, key;
   };
@@ -122,6 +136,7 @@ TEST(GatewayConfig, CameraWorkcellsMustBeTheGateways) {
        "guarded_volumes"},
       {good_text(), "max: [2, 2, 3]", "max: [2, 2, 2.5]", "monitored_volume"},
       {good_text(), "    - [1, 0, 0, 0]\n", "    - [1, 0, 0, 0.1]\n", "robot_base"},
+      {good_text(), source_urdf, prefix + "other.urdf", "robot_urdf"},
   };
   for (const Case& c : cases) {
     const std::string e = error_of(with_cameras(c.gateway, c.from, c.to));
@@ -131,6 +146,15 @@ TEST(GatewayConfig, CameraWorkcellsMustBeTheGateways) {
         std::string::npos)
         << c.key << ": " << e;
   }
+  const std::string none = error_of(with_cameras(good_text(), "<cut workcell>", ""));
+  EXPECT_NE(none.find("_pmd1.yaml: no workcell block"), std::string::npos) << none;
+  // Accepted: the same URDF elsewhere; two guards in the other order.
+  EXPECT_EQ(error_of(with_cameras(good_text(), source_urdf, prefix + "same.urdf")), "");
+  const std::string other_guard = "    - {min: [1, 1, 0], max: [1.5, 1.5, 1]}\n";
+  const std::string two = replace(
+      good_text(), base,
+      base + "\n  guarded_volumes:\n" + kGuard + other_guard.substr(0, other_guard.size() - 1));
+  EXPECT_EQ(error_of(with_cameras(two, "", "  guarded_volumes:\n" + other_guard + kGuard)), "");
 }
 
 TEST(GatewayConfig, ErrorsNameFileLineKeyAndReason) {
