@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shared/pipeline/blind_layer.hpp"
@@ -142,6 +143,7 @@ struct CameraPipeline::Impl {
       // larger one would overflow its clips: flagged, and bounded by its box (sound).
       guarded = std::make_unique<GuardedDistance>(volume, guards, std::max(pcap, std::size_t{18}));
       guard_kinds.assign(kinds.size(), wire::ObjectKind::kDetected);
+      guard_order.assign(kinds.size(), {0.0, 0});
     }
   }
 
@@ -224,6 +226,7 @@ struct CameraPipeline::Impl {
   ZoneDistance occupied_distance(std::size_t n, bool detected_only, bool& degraded);
   std::unique_ptr<GuardedDistance> guarded;   // null without guarded volumes
   std::vector<wire::ObjectKind> guard_kinds;  // occupied_distance: kinds, guarded pieces masked
+  std::vector<std::pair<double, std::size_t>> guard_order;  // and those pieces by lower bound
 
   static constexpr std::size_t kMaxOutsidePieces = kMaxUnseenPieces;
 
@@ -637,8 +640,17 @@ ZoneDistance CameraPipeline::Impl::occupied_distance(std::size_t n, bool detecte
     masked[i] = guarded->meets(all[i]->bounds()) ? wire::ObjectKind::kRobot : ks[i];
   ZoneDistance best = minimum_distance(zone, all, masked, detected_only);
   if (!best.valid) return plain;  // cannot happen after the call above: keep the plain one
+  // Nearest first by a box bound: once that bound reaches the best, no later piece can beat it.
+  std::size_t m = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (masked[i] != wire::ObjectKind::kRobot || ks[i] == wire::ObjectKind::kRobot) continue;
+    if (all[i]->empty()) continue;
+    guard_order[m++] = {zone_lower_bound(zone, all[i]->bounds()), i};
+  }
+  std::sort(guard_order.begin(), guard_order.begin() + static_cast<std::ptrdiff_t>(m));
+  for (std::size_t j = 0; j < m; ++j) {
+    if (guard_order[j].first >= best.distance) break;
+    const std::size_t i = guard_order[j].second;
     ZoneDistance whole = minimum_distance(zone, all.subspan(i, 1), ks.subspan(i, 1), detected_only);
     if (!whole.valid) return plain;
     if (whole.object < 0 || whole.distance >= best.distance) continue;

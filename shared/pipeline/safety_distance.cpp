@@ -121,6 +121,18 @@ bool build_safety_zone(const robot::RobotGeometry& g, double margin_m, SafetyZon
   return true;
 }
 
+double zone_lower_bound(const SafetyZone& zone, const geo::Aabb& box) {
+  double smallest = kInf;
+  const int n = std::clamp(zone.count, 0, static_cast<int>(robot::kMaxPrimitives));
+  for (int k = 0; k < n; ++k) {
+    const ZonePrimitive& z = zone.primitives[static_cast<std::size_t>(k)];
+    const double b = std::max(gap(z.bounds, box), gap(z.bound, box));
+    if (std::isnan(b)) return 0.0;  // bad input bounds nothing
+    smallest = std::min(smallest, b);
+  }
+  return smallest;
+}
+
 ZoneDistance minimum_distance(const SafetyZone& zone, std::span<const geo::Polytope* const> objects,
                               std::span<const wire::ObjectKind> kinds, bool detected_only) {
   if (!zone.valid || zone.count < 1 || zone.count > robot::kMaxPrimitives)

@@ -79,6 +79,10 @@ struct ZoneDistance {
 
 inline constexpr std::size_t kSortChunk = 64;
 
+// A lower bound of the distance between the zone and anything inside box: the smallest gap
+// between it and a primitive's bounding box or sphere (what minimum_distance prunes with). O(P).
+double zone_lower_bound(const SafetyZone& zone, const geo::Aabb& box);
+
 // C.b: the smallest distance between the zone and the objects. kinds[i] is the kind of
 // objects[i] (empty: all kDetected); kRobot entries (the robot's own virtual detections) and
 // empty polytopes are skipped, and with detected_only also kUnseen ones (the closest detected

@@ -301,15 +301,21 @@ pl::PipelineCapacity capacity_for(const FrameSet& s) {  // as test_camera_pipeli
   return c;
 }
 
-// Ours, learned once per set.
-pl::CameraPipeline& our_pipeline(const FrameSet& s) {
+// A guarded pedestal round the demo robot's base (gateway/fusion/FUSION.md): what level 5
+// costs when the guard must be clipped.
+const vigil::geo::Aabb kPedestal{{-0.8, -0.8, 0.0}, {0.8, 0.8, 0.5}};
+
+// Ours, learned once per set (and per guard use).
+pl::CameraPipeline& our_pipeline(const FrameSet& s, bool guarded = false) {
   static std::map<std::string, std::unique_ptr<pl::CameraPipeline>> pipes;
-  auto& p = pipes[s.name];
+  auto& p = pipes[s.name + (guarded ? "/guarded" : "")];
   if (!p) {
     const sim::World& w = *s.world;
-    p = std::make_unique<pl::CameraPipeline>(w.cameras()[s.camera], w.robot_model(),
-                                             w.scenario().monitored_volume, capacity_for(s),
-                                             pl::PipelineSettings{});
+    p = std::make_unique<pl::CameraPipeline>(
+        w.cameras()[s.camera], w.robot_model(), w.scenario().monitored_volume, capacity_for(s),
+        pl::PipelineSettings{},
+        guarded ? std::span<const vigil::geo::Aabb>(&kPedestal, 1)
+                : std::span<const vigil::geo::Aabb>());
     for (std::size_t k = 0; !p->learning_done() && k < s.training_frames(); ++k) {
       if (s.depth) {
         p->learn(s.train_depth(k));
@@ -322,12 +328,12 @@ pl::CameraPipeline& our_pipeline(const FrameSet& s) {
   return *p;
 }
 
-void bench_ours(benchmark::State& state, const std::string& set_name) {
+void bench_ours(benchmark::State& state, const std::string& set_name, bool guarded = false) {
   const FrameSet& s = frame_set(set_name);
-  pl::CameraPipeline& pipe = our_pipeline(s);
+  pl::CameraPipeline& pipe = our_pipeline(s, guarded);
   const pl::FrameResult* last = nullptr;
   run_passes(
-      state, s, set_name + "/ours",
+      state, s, set_name + (guarded ? "/ours_guarded" : "/ours"),
       [&](std::size_t k, Sample& out) {
         last = s.depth ? &pipe.process(s.depth_frame(k), s.meta[k], &s.joints[k])
                        : &pipe.process(s.bayer_frame(k), s.meta[k], &s.joints[k]);
@@ -526,6 +532,19 @@ void print_set(const std::string& name) {
       "frames, closest occupied point unseen space in %.0f %%\n",
       fa["distance_median"], fb["distance_median"], fa["truth_median"], 100.0 * fa["zero"],
       100.0 * fa["unseen_closest"]);
+  const auto g = figures().find(name + "/ours_guarded");
+  if (g != figures().end()) {
+    const Figures& c = g->second;
+    const auto d = static_cast<std::size_t>(pl::Stage::kDistance);
+    auto fc = c.found;
+    std::printf(
+        "  with a guarded pedestal |x|,|y| <= 0.8 m, z <= 0.5 m: frame %.4f ms wall (%.2fx of "
+        "unguarded), C.b distance %.4f ms (%.2fx), heap / frame %.1f; distance median %.3f m, "
+        "mean %.3f m (unguarded mean %.3f m)\n",
+        c.wall_ms, c.wall_ms / a.wall_ms, c.stage_ms[d],
+        a.stage_ms[d] > 0 ? c.stage_ms[d] / a.stage_ms[d] : 0.0, c.heap_per_frame,
+        fc["distance_median"], fc["distance"], fa["distance"]);
+  }
 }
 
 }  // namespace
@@ -548,6 +567,11 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("camera_pipeline/" + name + "/reference").c_str(),
                                  [name](benchmark::State& st) { bench_reference(st, name); })
         ->Unit(benchmark::kMillisecond);
+    if (name.ends_with("_demo")) {
+      benchmark::RegisterBenchmark(("camera_pipeline/" + name + "/ours_guarded").c_str(),
+                                   [name](benchmark::State& st) { bench_ours(st, name, true); })
+          ->Unit(benchmark::kMillisecond);
+    }
   }
   // Defaults first: a --benchmark_min_time given on the command line comes later and wins.
   std::vector<char*> args = {argv[0]};
@@ -571,7 +595,7 @@ int main(int argc, char** argv) {
     print_set(set);
   int status = 0;
   for (const auto& [key, f] : figures()) {
-    if (key.ends_with("/ours") && f.heap_per_frame != 0.0) {
+    if ((key.ends_with("/ours") || key.ends_with("/ours_guarded")) && f.heap_per_frame != 0.0) {
       std::printf("FAIL: %s allocates %.2f times per frame\n", key.c_str(), f.heap_per_frame);
       status = 1;
     }

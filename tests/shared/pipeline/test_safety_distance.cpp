@@ -200,6 +200,31 @@ TEST(SafetyDistance, PrunedMinimumEqualsBruteForceOnRandomScenes) {
   EXPECT_LT(intersecting, 250);
 }
 
+// zone_lower_bound: never above the distance to what lies in the box, on random scenes; exact
+// for a sphere (its bounding sphere is itself) against a box, a closed form.
+TEST(SafetyDistance, ZoneLowerBoundBoundsAndIsExactForASphere) {
+  Random rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const robot::RobotGeometry g = rng.robot(1 + trial % 6);
+    SafetyZone zone;
+    ASSERT_TRUE(build_safety_zone(g, 0.05, zone));
+    Hull h;
+    rng.object(h, rng.point(1.5) + geo::Vec3(0, 0, 1), 0.3);
+    const geo::Polytope* one[] = {&h};
+    const ZoneDistance d = minimum_distance(zone, one);
+    ASSERT_TRUE(d.valid);
+    EXPECT_LE(zone_lower_bound(zone, h.bounds()), d.distance + 1e-9) << trial;
+  }
+  robot::RobotGeometry g;
+  g.count = 1;
+  g.primitives[0].kind = robot::PrimitiveKind::kSphere;
+  g.primitives[0].sphere = {geo::Vec3(0, 0, 1), 0.2};
+  SafetyZone zone;
+  ASSERT_TRUE(build_safety_zone(g, 0.0, zone));
+  const geo::Aabb box{{0.5, 0.3, 0.0}, {1.0, 1.0, 0.6}};  // nearest corner (0.5, 0.3, 0.6)
+  EXPECT_NEAR(zone_lower_bound(zone, box), std::sqrt(0.25 + 0.09 + 0.16) - 0.2, 1e-12);
+}
+
 TEST(SafetyDistance, EmptyListAndRobotOnlyListsGiveNoObject) {
   Random rng(5);
   SafetyZone zone;
