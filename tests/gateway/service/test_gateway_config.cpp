@@ -15,11 +15,15 @@ namespace {
 
 const std::string kDir = std::string(VIGIL_SOURCE_DIR) + "/tests/gateway/service/configs";
 
-std::string good_text() {
-  std::ifstream f(kDir + "/gateway.yaml");
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+std::string good_text() {
+  return read_text(kDir + "/gateway.yaml");
 }
 
 std::string error_of(const std::string& text) {
@@ -55,13 +59,6 @@ TEST(GatewayConfig, ReadsTheExample) {
   EXPECT_DOUBLE_EQ(g.ssm.max_tool_speed_mps, 2.0);
   EXPECT_GT(g.workcell.monitored_volume.max.z(), 2.9);
   EXPECT_TRUE(g.workcell.guarded_volumes.empty());  // optional
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
 }
 
 // A copy of the example's camera file `name` (cameras/NAME.yaml) in the test's temporary folder,

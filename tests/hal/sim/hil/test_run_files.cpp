@@ -25,6 +25,18 @@ std::string demo_text() {
   return s.str();
 }
 
+// The demo scenario with `guards` (YAML list items, each "  - {min: .., max: ..}") after its
+// monitored volume; none when empty.
+sim::Scenario demo_with_guards(const std::string& guards) {
+  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
+  std::string text = demo_text();
+  const auto at = text.find(mv);
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos && !guards.empty())
+    text.insert(at + mv.size(), "\nguarded_volumes:\n" + guards);
+  return sim::parse_scenario(text, "demo.yaml", kScenarios);
+}
+
 cam::Workcell written_workcell(const sim::Scenario& sc, const std::filesystem::path& dir) {
   write_gateway_config(sc, dir, std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml", 7700,
                        std::vector<int>(sc.cameras.size(), 3));
@@ -34,17 +46,12 @@ cam::Workcell written_workcell(const sim::Scenario& sc, const std::filesystem::p
 
 TEST(RunFiles, GatewayConfigCarriesTheScenariosGuardedVolumes) {
   sim::test_util::TempDir dir("vigil_test_run_files_");
-  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
-  std::string text = demo_text();
-  const auto at = text.find(mv);
-  ASSERT_NE(at, std::string::npos);
-  const sim::Scenario plain = sim::parse_scenario(text, "demo.yaml", kScenarios);
+  const sim::Scenario plain = demo_with_guards("");
   EXPECT_TRUE(written_workcell(plain, dir.path()).guarded_volumes.empty());
 
-  text.insert(at + mv.size(),
-              "\nguarded_volumes:\n  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}\n"
-              "  - {min: [1.25, 1.25, 0], max: [1.95, 1.95, 0.75]}");
-  const sim::Scenario guarded = sim::parse_scenario(text, "demo.yaml", kScenarios);
+  const sim::Scenario guarded = demo_with_guards(
+      "  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}\n"
+      "  - {min: [1.25, 1.25, 0], max: [1.95, 1.95, 0.75]}");
   ASSERT_EQ(guarded.guarded_volumes.size(), 2u);
   const cam::Workcell w = written_workcell(guarded, dir.path());
   ASSERT_EQ(w.guarded_volumes.size(), 2u);
@@ -56,13 +63,9 @@ TEST(RunFiles, GatewayConfigCarriesTheScenariosGuardedVolumes) {
 
 TEST(RunFiles, CameraFilesCarryTheScenariosGuardedVolumes) {
   sim::test_util::TempDir dir("vigil_test_run_files_cams_");
-  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
-  std::string text = demo_text();
-  const auto at = text.find(mv);
-  ASSERT_NE(at, std::string::npos);
-  text.insert(at + mv.size(),
-              "\nguarded_volumes:\n  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}");
-  const sim::Scenario guarded = sim::parse_scenario(text, "demo.yaml", kScenarios);
+  const sim::Scenario guarded =
+      demo_with_guards("  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}");
+  ASSERT_EQ(guarded.guarded_volumes.size(), 1u);
   write_run_files(guarded, dir.path(),
                   std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml", 7700);
   for (const auto& c : guarded.cameras) {
