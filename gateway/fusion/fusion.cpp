@@ -57,25 +57,6 @@ std::uint64_t since(Clock::time_point t0) {
       std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
 }
 
-// Euclidean gap between two boxes (0 when they overlap).
-double box_gap(const geo::Aabb& a, const geo::Aabb& b) {
-  const geo::Vec3 g = (a.min - b.max).cwiseMax(b.min - a.max).cwiseMax(geo::Vec3::Zero());
-  return g.norm();
-}
-
-// Lower bound of the distance between the zone and anything inside box b: per primitive the
-// larger of the box gap and the bounding-sphere gap. O(primitives).
-double zone_box_bound(const pipeline::SafetyZone& zone, const geo::Aabb& b) {
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < zone.count; ++i) {
-    const pipeline::ZonePrimitive& p = zone.primitives[static_cast<std::size_t>(i)];
-    const geo::Vec3 q = p.bound.center.cwiseMax(b.min).cwiseMin(b.max);
-    const double sphere_gap = std::max(0.0, (q - p.bound.center).norm() - p.bound.radius);
-    best = std::min(best, std::max(box_gap(b, p.bounds), sphere_gap));
-  }
-  return best;
-}
-
 // The robot's own volume from the zone's primitives without the margin (overlaps counted twice:
 // an upper bound of the robot's volume).
 double robot_volume(const pipeline::SafetyZone& zone) {
@@ -104,11 +85,6 @@ double robot_volume(const pipeline::SafetyZone& zone) {
 
 bool finite_box(const geo::Aabb& b) {
   return b.min.allFinite() && b.max.allFinite();
-}
-
-bool inside(const geo::Aabb& inner, const geo::Aabb& outer) {
-  return (inner.min.array() >= outer.min.array()).all() &&
-         (inner.max.array() <= outer.max.array()).all();
 }
 
 // A polytope with its own storage, sized at construction.
@@ -299,7 +275,7 @@ bool Fusion::Impl::prepare(Slot& s, double r, CameraReport& rep) {
     e.kind = pc.kind;
     e.index = static_cast<int>(i);
     const bool too_many = pc.hull->planes().size() > cfg.max_piece_planes;
-    if (r == 0.0 && !too_many && inside(b, cfg.monitored_volume)) {
+    if (r == 0.0 && !too_many && cfg.monitored_volume.contains(b)) {
       e.poly = pc.hull;
       e.bounds = b;
     } else {
@@ -314,7 +290,7 @@ bool Fusion::Impl::prepare(Slot& s, double r, CameraReport& rep) {
       e.poly = &out;
       e.bounds = out.bounds();
     }
-    e.bound = zone_box_bound(*zone, e.bounds);
+    e.bound = pipeline::zone_lower_bound(*zone, e.bounds);
     ++s.count;
   }
   // Closest first: the first complete tuples are small and bound the rest.
@@ -362,7 +338,7 @@ void Fusion::Impl::search(std::size_t k, const geo::Polytope* node, const geo::A
       cur = stack[k].poly.get();
     }
     const geo::Aabb cb = k > 0 ? cur->bounds() : e.bounds;
-    if (k > 0 && zone_box_bound(*zone, cb) >= best) {
+    if (k > 0 && pipeline::zone_lower_bound(*zone, cb) >= best) {
       ++n.bound_pruned;
       continue;
     }

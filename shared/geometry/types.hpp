@@ -34,6 +34,10 @@ struct Aabb {
   bool contains(const Vec3& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
+  // o lies within this box (closed; a polytope is inside a box iff its bounding box is).
+  bool contains(const Aabb& o) const {
+    return (o.min.array() >= min.array()).all() && (o.max.array() <= max.array()).all();
+  }
   bool intersects(const Aabb& o) const {
     return !empty() && !o.empty() && (min.array() <= o.max.array()).all() &&
            (o.min.array() <= max.array()).all();

@@ -7,14 +7,6 @@
 #include <stdexcept>
 
 namespace vigil::pipeline {
-namespace {
-
-bool inside(const geo::Aabb& inner, const geo::Aabb& outer) {
-  return (inner.min.array() >= outer.min.array()).all() &&
-         (inner.max.array() <= outer.max.array()).all();
-}
-
-}  // namespace
 
 // A polytope with its own storage: planes of the piece plus the 6 of a box beyond a face.
 struct GuardedDistance::Storage {
@@ -80,7 +72,7 @@ const GuardedDistance::Result& GuardedDistance::distance(const SafetyZone& zone,
   in_volume.max = in_volume.max.cwiseMin(monitored_.max);
   const bool meets_volume = (in_volume.min.array() <= in_volume.max.array()).all();
   for (const Guard& g : guards_) {
-    if (meets_volume && inside(in_volume, g.box)) {
+    if (meets_volume && g.box.contains(in_volume)) {
       r.outcome = Outcome::kInside;
       return r;
     }

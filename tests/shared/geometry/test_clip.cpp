@@ -136,6 +136,15 @@ class ClipTest : public ::testing::Test {
   Poly out;
 };
 
+// Box in box (closed), as the guarded-volume and monitored-volume tests use it.
+TEST(Aabb, ContainsABoxIncludingItsBoundary) {
+  const Aabb outer{{0, 0, 0}, {1, 1, 1}};
+  EXPECT_TRUE(outer.contains(Aabb{{0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}}));
+  EXPECT_TRUE(outer.contains(outer));
+  EXPECT_FALSE(outer.contains(Aabb{{0.2, 0.2, 0.2}, {1.2, 0.8, 0.8}}));
+  EXPECT_FALSE(outer.contains(Aabb{{-0.1, 0.2, 0.2}, {0.5, 0.8, 0.8}}));
+}
+
 TEST_F(ClipTest, OverlappingCubesGiveTheBoxOfTheOverlap) {
   const Poly a = box({0, 0, 0}, {2, 2, 2});
   const Poly b = box({1, 0.5, -1}, {3, 2.5, 1});
