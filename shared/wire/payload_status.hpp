@@ -63,10 +63,15 @@ struct CameraStatus {
   std::uint32_t robot_state_sequence = kNoRobotState;  // last robot state accepted
   std::uint32_t wire_faults = 0;                       // faults the camera's receiver counted
   std::uint32_t cycle_time_us = 0;                     // last cycle's processing time
+  // Digest of the workcell the camera runs (PROTOCOL.md 5.5.1, shared/camera/workcell_digest.hpp);
+  // 0: none given (the revision-3 layout, 4 bytes shorter).
+  std::uint32_t workcell_digest = 0;
   friend bool operator==(const CameraStatus&, const CameraStatus&) = default;
 };
-inline constexpr std::size_t kCameraStatusSize = 32;
-static_assert(kCameraStatusSize == 1 + 1 + 2 + 7 * 4, "u8 u8 u16, then seven u32");
+inline constexpr std::size_t kCameraStatusSize = 36;
+inline constexpr std::size_t kCameraStatusSizeNoDigest = 32;  // revision 3, workcell_digest 0
+static_assert(kCameraStatusSize == 1 + 1 + 2 + 8 * 4, "u8 u8 u16, then eight u32");
+static_assert(kCameraStatusSizeNoDigest == kCameraStatusSize - 4);
 
 inline constexpr std::uint8_t kMaxLevel = 5;
 

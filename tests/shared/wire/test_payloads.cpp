@@ -503,16 +503,36 @@ TEST(Payload, CameraStatusRoundTripAndValidation) {
   s.robot_state_sequence = 999;
   s.wire_faults = 7;
   s.cycle_time_us = 250;
+  s.workcell_digest = 0xF0A0AE12u;
   Bytes buf(64);
   const Bytes p = encoded(encode_camera_status(s, buf), buf);
   EXPECT_EQ(p.size(), kCameraStatusSize);
-  EXPECT_EQ(load_u32(p.data() + 4), 42u);    // config id at offset 4
-  EXPECT_EQ(load_u32(p.data() + 28), 250u);  // cycle time last
+  EXPECT_EQ(load_u32(p.data() + 4), 42u);           // config id at offset 4
+  EXPECT_EQ(load_u32(p.data() + 28), 250u);         // cycle time
+  EXPECT_EQ(load_u32(p.data() + 32), 0xF0A0AE12u);  // workcell digest last
   CameraStatus got;
   ASSERT_EQ(decode_camera_status(p, got), Error::kOk);
   EXPECT_EQ(got, s);
-  expect_length_exact(PayloadType::kCameraStatus, p, Limits{});
+  // Without a digest: the revision-3 layout, 4 bytes shorter, read back as digest 0.
+  CameraStatus none = s;
+  none.workcell_digest = 0;
+  const Bytes p3 = encoded(encode_camera_status(none, buf), buf);
+  EXPECT_EQ(p3.size(), kCameraStatusSizeNoDigest);
+  EXPECT_TRUE(std::equal(p3.begin(), p3.end(), p.begin()));
+  ASSERT_EQ(decode_camera_status(p3, got), Error::kOk);
+  EXPECT_EQ(got, none);
+  // A digest field of 0 is not canonical (that is the shorter layout); other lengths: truncated.
   Bytes q = p;
+  store_u32(q.data() + 32, 0);
+  EXPECT_EQ(decode_camera_status(q, got), Error::kBadValue);
+  for (std::size_t n = 0; n < kCameraStatusSize; ++n) {
+    if (n == kCameraStatusSizeNoDigest) continue;
+    EXPECT_EQ(decode_camera_status(std::span(p).first(n), got), Error::kTruncated) << n;
+  }
+  q = p;
+  q.push_back(std::byte{0});
+  EXPECT_EQ(decode_camera_status(q, got), Error::kTrailingBytes);
+  q = p;
   q[0] = std::byte{6};
   EXPECT_EQ(decode_camera_status(q, got), Error::kBadValue);
   q = p;

@@ -1,0 +1,105 @@
+// The workcell digest a camera sends in its status (PROTOCOL.md 5.5.1): the byte layout and the
+// digest of the page's example, which an independent implementation (workcell_digest_vector.py,
+// bitwise CRC-32C over struct.pack'ed fields) computes too; what changes it and what must not.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "shared/camera/workcell_digest.hpp"
+#include "shared/config/error.hpp"
+#include "shared/wire/crc32c.hpp"
+
+namespace vigil::cam {
+namespace {
+
+constexpr std::string_view kUrdf = "<robot name=\"r\"/>\n";
+
+// PROTOCOL.md 5.5.1's example.
+Workcell example() {
+  Workcell w;
+  w.monitored_volume = {{-2.5, -2.5, 0.0}, {2.5, 2.5, 2.5}};
+  Eigen::Matrix3d r;
+  r << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  w.robot_base.linear() = r;
+  w.robot_base.translation() = Eigen::Vector3d(0.1, -0.2, 0.0);
+  w.guarded_volumes = {{{0.5, -0.8, 0.0}, {0.8, 0.8, 0.5}}, {{-0.8, -0.8, 0.0}, {0.8, 0.8, 0.5}}};
+  return w;
+}
+
+std::int64_t i64_at(const std::vector<std::byte>& b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 7; i >= 0; --i)
+    v = (v << 8) | std::to_integer<std::uint64_t>(b[at + static_cast<std::size_t>(i)]);
+  return static_cast<std::int64_t>(v);
+}
+
+TEST(WorkcellDigest, TheProtocolPagesExample) {
+  const std::vector<std::byte> b = workcell_digest_bytes(example(), kUrdf);
+  ASSERT_EQ(b.size(), 4u + 48 + 96 + 8 + kUrdf.size() + 8 + 2 * 48);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 4), "VWC1");
+  EXPECT_EQ(i64_at(b, 4), -2'500'000);           // volume min x, µm
+  EXPECT_EQ(i64_at(b, 4 + 5 * 8), 2'500'000);    // volume max z
+  EXPECT_EQ(i64_at(b, 52 + 1 * 8), -1'000'000);  // base row 0, column 1
+  EXPECT_EQ(i64_at(b, 52 + 3 * 8), 100'000);     // base row 0 translation
+  EXPECT_EQ(i64_at(b, 52 + 7 * 8), -200'000);    // base row 1 translation
+  EXPECT_EQ(i64_at(b, 148), static_cast<std::int64_t>(kUrdf.size()));
+  const std::size_t guards = 156 + kUrdf.size();
+  EXPECT_EQ(i64_at(b, guards), 2);
+  EXPECT_EQ(i64_at(b, guards + 8), -800'000) << "sorted: the box starting at x = -0.8 first";
+  EXPECT_EQ(i64_at(b, guards + 8 + 48), 500'000);
+  EXPECT_EQ(workcell_digest(example(), kUrdf), 0xF0A0AE12u);  // workcell_digest_vector.py
+  EXPECT_EQ(workcell_digest(example(), kUrdf), wire::crc32c(b));
+}
+
+TEST(WorkcellDigest, EachPartOfTheCellCountsAndFileNoiseDoesNot) {
+  const std::uint32_t d = workcell_digest(example(), kUrdf);
+  Workcell w = example();
+  w.monitored_volume.max.z() = 2.4;
+  EXPECT_NE(workcell_digest(w, kUrdf), d) << "monitored volume";
+  w = example();
+  w.robot_base.translation().x() += 0.001;
+  EXPECT_NE(workcell_digest(w, kUrdf), d) << "robot base";
+  EXPECT_NE(workcell_digest(example(), "<robot name=\"s\"/>\n"), d) << "URDF text";
+  w = example();
+  w.guarded_volumes.pop_back();
+  EXPECT_NE(workcell_digest(w, kUrdf), d) << "a guard fewer";
+  w = example();
+  w.guarded_volumes[0].max.z() = 0.6;
+  EXPECT_NE(workcell_digest(w, kUrdf), d) << "a guard's size";
+  // The same cell: guards in another order, values off by rounding noise of a file round trip.
+  w = example();
+  std::swap(w.guarded_volumes[0], w.guarded_volumes[1]);
+  w.monitored_volume.min.x() = -2.5 + 1e-12;
+  w.robot_base.linear()(0, 0) = 6.123233995736766e-17;  // cos(pi/2)
+  EXPECT_EQ(workcell_digest(w, kUrdf), d);
+  // The URDF path is not part of it; its content is.
+  w = example();
+  w.robot_urdf = "/somewhere/else.urdf";
+  EXPECT_EQ(workcell_digest(w, kUrdf), d);
+}
+
+TEST(WorkcellDigest, ReadsTheUrdfAndNamesItWhenItCannot) {
+  const std::string path =
+      "/tmp/vigil_test_workcell_digest_" + std::to_string(::getpid()) + ".urdf";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << kUrdf;
+  }
+  Workcell w = example();
+  w.robot_urdf = path;
+  EXPECT_EQ(workcell_digest(w), workcell_digest(example(), kUrdf));
+  std::remove(path.c_str());
+  try {
+    workcell_digest(w);
+    FAIL() << "no error for a missing URDF";
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), "robot_urdf");
+  }
+}
+
+}  // namespace
+}  // namespace vigil::cam
