@@ -36,6 +36,9 @@ struct CycleConfig {
   // Depth cameras at levels 1..4 repeat their foreground thresholds at least this often
   // (PROTOCOL.md 5.9), besides sending them on every change and on entering levels 1..4.
   std::uint64_t thresholds_period_ns = 1'000'000'000;
+  // The digest of the workcell this camera runs, sent in every status (PROTOCOL.md 5.5.1) for
+  // the gateway to check against its own; 0 sends none.
+  std::uint32_t workcell_digest = 0;
 };
 
 enum class CycleOutcome : std::uint8_t { kFrame, kTimeout, kEnd, kError };

@@ -17,6 +17,7 @@
 #include "hal/udp/endpoint.hpp"
 #include "hal/udp/udp_link.hpp"
 #include "shared/camera/camera_file.hpp"
+#include "shared/camera/workcell_digest.hpp"
 #include "shared/robot/urdf_loader.hpp"
 
 namespace vigil::firmware {
@@ -131,6 +132,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   robot::KinematicModel robot_model;
   geo::Aabb volume;
   std::vector<geo::Aabb> guards;  // the workcell's guarded volumes (level 5 leaves them out)
+  std::uint32_t digest = 0;       // of the workcell, for the gateway's check (PROTOCOL.md 5.5.1)
   int level = 0;
   std::optional<std::uint64_t> recorded_background;  // a replayed recording's empty-cell frames
   if (!o.scenario.empty()) {
@@ -158,6 +160,9 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     volume = rt->world->scenario().monitored_volume;
     guards = rt->world->scenario().guarded_volumes;
     level = cams[index].level;
+    const sim::Scenario& sc = rt->world->scenario();
+    digest = cam::workcell_digest(
+        cam::Workcell{volume, sc.robot.urdf.string(), sc.robot.base_to_world, guards});
   } else {
     if (rt->board.backend == board::Backend::kSim) {
       throw SetupError(rt->board.path +
@@ -175,6 +180,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     model = cf.model;
     volume = cf.workcell->monitored_volume;
     guards = cf.workcell->guarded_volumes;
+    digest = cam::workcell_digest(*cf.workcell);
     robot_model = robot::load_urdf(cf.workcell->robot_urdf);
     robot_model.base_to_world = cf.workcell->robot_base;
     level = cf.level;
@@ -265,6 +271,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   cc.session = new_session();
   cc.max_datagram = rt->board.max_datagram;
   cc.robot_dof = robot_model.dof;
+  cc.workcell_digest = digest;
   const double fps = rt->source->info().fps > 0 ? rt->source->info().fps : model.fps;
   cc.dequeue_timeout_ns = static_cast<std::uint64_t>(std::max(1.0, 10.0 / fps) * 1e9);
   const std::size_t window =

@@ -14,14 +14,6 @@ double ms(std::uint64_t ns) {
   return static_cast<double>(ns) * 1e-6;
 }
 
-const char* camera_state(const CameraCycleStatus& c) {
-  if (!c.seen) return "waiting";
-  if (c.silent) return "silent";
-  if (c.invalid) return "invalid";
-  if (!c.occupancy_valid) return "unusable";
-  return "ok";
-}
-
 }  // namespace
 
 std::size_t format_cycle_json(const CycleReport& r, std::span<char> out, std::uint64_t origin_ns) {

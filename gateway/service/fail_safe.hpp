@@ -18,7 +18,9 @@ inline constexpr std::uint32_t kOverrun = 1u << 6;          // the gateway cycle
 inline constexpr std::uint32_t kFusionOverflow = 1u << 7;   // a fixed capacity overflowed
 inline constexpr std::uint32_t kNoDistance = 1u << 8;       // no valid distance this cycle
 inline constexpr std::uint32_t kShutdown = 1u << 9;         // SIGTERM: the last frame is a stop
-inline constexpr int kCount = 10;
+// A camera's workcell digest (its status) is not the gateway's, or it has sent none yet.
+inline constexpr std::uint32_t kCameraWorkcell = 1u << 10;
+inline constexpr int kCount = 11;
 }  // namespace fault
 
 // The name of fault bit i (0..fault::kCount-1), e.g. "camera_silent"; "unknown" beyond.

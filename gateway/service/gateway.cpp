@@ -120,6 +120,16 @@ void Gateway::receive_controller(std::uint64_t now) {
   }
 }
 
+const char* camera_state(const CameraCycleStatus& c) {
+  if (!c.seen) return "waiting";
+  if (c.silent) return "silent";
+  if (c.invalid) return "invalid";
+  if (c.workcell_digest == 0) return "unverified";
+  if (!c.workcell_same) return "other_workcell";
+  if (!c.occupancy_valid) return "unusable";
+  return "ok";
+}
+
 bool Gateway::set_camera_level(std::size_t camera, int level) {
   if (camera >= config_.cameras.size() || level < 0 || level > 5) return false;
   config_.cameras[camera].level = level;
@@ -203,6 +213,8 @@ void Gateway::complete_cameras(std::uint64_t now) {
     st.silent = !st.seen || now - ls.frame.received_ns > bound || st.age_ns > bound + period_ns;
     st.invalid =
         ls.invalid_streak > static_cast<std::uint32_t>(config_.fail_safe.max_invalid_frames);
+    st.workcell_digest = ls.has_status ? ls.status.workcell_digest : 0;
+    st.workcell_same = st.workcell_digest != 0 && st.workcell_digest == config_.workcell_digest;
     st.rejected = intake_->stats(i).rejected() + ls.address_masquerades;
     st.lost = intake_->stats(i).lost_messages;
   }
@@ -256,6 +268,7 @@ const CycleReport& Gateway::cycle() {
     }
     if (st.silent) faults |= fault::kCameraSilent;
     if (st.invalid) faults |= fault::kCameraInvalid;
+    if (!st.workcell_same) faults |= fault::kCameraWorkcell;
     if (st.silent) continue;  // left out: the intersection without it is a superset
     occ_in[n_occ++] = occupancies_[i];
     if (st.level == 5) dist_in[n_dist++] = distances_[i];

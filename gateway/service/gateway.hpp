@@ -44,7 +44,16 @@ struct CameraCycleStatus {
   completion::CompletionError error = completion::CompletionError::kOk;
   std::uint64_t rejected = 0;  // black-channel rejections so far (+ address masquerades)
   std::uint64_t lost = 0;      // messages lost (sequence gaps)
+  // The workcell digest of the camera's newest status (0: none yet, or a camera that sends none)
+  // and whether it is the gateway's (PROTOCOL.md 5.5.1): until it is, the camera's workcell is
+  // not known to be this one and the gateway stays in protective stop (fault::kCameraWorkcell).
+  std::uint32_t workcell_digest = 0;
+  bool workcell_same = false;
 };
+
+// One word for logs, cycles.jsonl and the web view: waiting, silent, invalid, unverified (no
+// workcell digest yet), other_workcell, unusable (no valid occupancy this cycle) or ok.
+const char* camera_state(const CameraCycleStatus& c);
 
 enum class CycleStep : std::uint8_t { kIntake, kCompletion, kFusion, kSsm, kSend, kCount };
 inline constexpr const char* kCycleStepNames[] = {"intake", "completion", "fusion", "ssm", "send"};

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "shared/camera/workcell_digest.hpp"
 #include "shared/config/error.hpp"
 #include "shared/config/yaml_reader.hpp"
 
@@ -147,6 +148,7 @@ GatewayConfig from_root(const YamlNode& root, const std::string& source_name,
   }
   g.cycle_s = root.number_or("cycle_s", g.cycle_s, Range::closed(0.001, 1.0));
   g.workcell = cam::parse_workcell(root.get("workcell"), directory);
+  g.workcell_digest = cam::workcell_digest(g.workcell);
   const YamlNode board_key = root.get("camera_board");
   g.camera_board = resolve(directory, board_key.as_string());
   std::error_code ec;

@@ -16,7 +16,9 @@
 //   camera_board: ../boards/sim-host/board.yaml   # the cameras' board: capacities, datagram size
 //   cameras:                      # camera files: calibration, node id, type, frame rate, level;
 //                                 # a camera file's own workcell (monitored volume, robot base,
-//                                 # guarded volumes) must be the one above: else an error
+//                                 # guarded volumes) must be the one above: else an error;
+//                                 # at run time each camera's status digest of the cell it runs
+//                                 # must be the one of the cell above (PROTOCOL.md 5.5.1)
 //     - {file: cams/pmd1.yaml, level: 5}   # level overrides the camera file's; `board` the
 //                                          # camera_board for this camera
 //     - {file: cams/col1.yaml, level: 0, learn_background_at_start: true}
@@ -77,6 +79,9 @@ struct GatewayConfig {
   std::uint16_t node_id = 0;
   double cycle_s = 0.01;
   cam::Workcell workcell;
+  // cam::workcell_digest(workcell): each camera's status must carry it (PROTOCOL.md 5.5.1), so
+  // that the file a board runs is checked, not only the gateway's copy of it.
+  std::uint32_t workcell_digest = 0;
   std::string camera_board;  // resolved path
   std::vector<GatewayCamera> cameras;
   ssm::SsmParameters ssm;

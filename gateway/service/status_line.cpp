@@ -14,14 +14,6 @@ std::string metres(double d) {
   return b;
 }
 
-const char* camera_state(const CameraCycleStatus& c) {
-  if (!c.seen) return "waiting";
-  if (c.silent) return "silent";
-  if (c.invalid) return "invalid";
-  if (!c.occupancy_valid) return "unusable";
-  return "ok";
-}
-
 }  // namespace
 
 std::string status_line(const CycleReport& r) {

@@ -307,6 +307,7 @@ int main(int argc, char** argv) {
   long cycles = 0;
   vigil::gateway::SafetyState last_state = vigil::gateway::SafetyState::kProtectiveStop;
   std::uint32_t last_faults = ~0u;
+  std::vector<std::uint32_t> logged_digest(config.cameras.size(), 0);  // per camera
   while (!g_stop.load()) {
     if (g_reload.exchange(false)) {
       try {
@@ -335,6 +336,16 @@ int main(int argc, char** argv) {
       web->add_history({t * 1e-9,
                         r.has_distance ? r.distance_m : std::numeric_limits<double>::quiet_NaN(),
                         r.speed_limit, to_string(r.state)});
+    }
+    for (std::size_t i = 0; i < r.cameras.size() && i < logged_digest.size(); ++i) {
+      const vigil::gateway::CameraCycleStatus& c = r.cameras[i];
+      if (c.workcell_digest == 0 || c.workcell_digest == logged_digest[i]) continue;
+      logged_digest[i] = c.workcell_digest;
+      if (c.workcell_same) continue;
+      log->error(
+          "event=camera_workcell camera={} digest={:08x} expected={:08x} (the camera runs another "
+          "workcell than {}: protective stop until it runs this one)",
+          config.cameras[i].file.id, c.workcell_digest, config.workcell_digest, config.path);
     }
     if (r.state != last_state || r.faults != last_faults) {
       log->info("event=state state={} faults={} latched={} limit={:.2f}", to_string(r.state),

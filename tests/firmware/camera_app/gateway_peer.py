@@ -11,6 +11,8 @@ with a configuration message. Exits 0 when the camera:
   - (depth camera) sends its foreground thresholds (type 6, PROTOCOL.md 5.9) before its first
     level 1..4 frame, every level 1..4 frame names their generation, and none come at level 5,
   - accepts our robot states (its status echoes our last state sequence),
+  - sends in every status the digest of the scenario's workcell (PROTOCOL.md 5.5.1), as
+    workcell_digest_reference.py computes it from the scenario file,
   - exits 0 and says the gateway was answering.
 usage: gateway_peer.py VIGIL_CAM BOARD SCENARIO CAMERA_ID NODE_ID START_LEVEL NEW_LEVEL"""
 import os
@@ -22,6 +24,8 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../shared/wire"))
 from crc32c_reference import crc32c  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../shared/camera"))
+from workcell_digest_reference import scenario_digest  # noqa: E402
 
 GATEWAY_ID, SESSION = 0, 0x5151
 
@@ -49,6 +53,7 @@ def main():
                              str(start_level), "--frames", "80"],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     problems, partial = [], {}
+    expected_digest = scenario_digest(scenario)
     statuses, level_types, events = [], [], []
     thresholds_generation = None
     peer, seq, last_robot_seq = None, 0, 0
@@ -113,6 +118,10 @@ def main():
         if ptype == 16:
             level, kind, flags, config_id = struct.unpack_from("<BBHI", payload)
             robot_seq, = struct.unpack_from("<I", payload, 20)
+            digest = struct.unpack_from("<I", payload, 32)[0] if len(payload) == 36 else 0
+            if digest != expected_digest:
+                problems.append(f"status digest {digest:08x}, the scenario's workcell is "
+                                f"{expected_digest:08x}")
             statuses.append((level, config_id, robot_seq))
             events.append(("status", level, config_id))
         elif ptype <= 5:

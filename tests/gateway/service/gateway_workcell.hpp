@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "hal/sim/sim_frame_source.hpp"
 #include "hal/sim/world.hpp"
 #include "hal/udp/udp_link.hpp"
+#include "shared/camera/workcell_digest.hpp"
 #include "shared/controller/controller_end.hpp"
 #include "shared/pipeline/camera_pipeline.hpp"
 
@@ -69,6 +71,7 @@ class GatewayWorkcell {
     g.workcell.monitored_volume = sc.monitored_volume;
     g.workcell.robot_urdf = sc.robot.urdf.string();
     g.workcell.robot_base = sc.robot.base_to_world;
+    g.workcell_digest = cam::workcell_digest(g.workcell);
     g.ssm = test_ssm();
     g.controller.transport = Transport::kSocketCan;
     g.controller.device = "test-can";
@@ -139,11 +142,14 @@ class GatewayWorkcell {
   // Camera i's link to the gateway (to wrap it).
   hal::DatagramLink& camera_link(std::size_t i) { return *cameras_[i].link; }
   // Camera i's firmware restarts: a new cycle with a new session (its background stays learned),
-  // sending through `via` (null: its own link).
-  void restart_camera(std::size_t i, hal::DatagramLink* via) {
+  // sending through `via` (null: its own link), with `workcell_digest` in its status (nullopt:
+  // the one it had).
+  void restart_camera(std::size_t i, hal::DatagramLink* via,
+                      std::optional<std::uint32_t> workcell_digest = std::nullopt) {
     SimCamera& c = cameras_[i];
     firmware::CycleConfig cc = c.config;
     cc.session += 1000;
+    if (workcell_digest) cc.workcell_digest = *workcell_digest;
     c.config = cc;
     c.cycle.reset();
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, via ? *via : *c.link, clock_,
@@ -202,6 +208,7 @@ class GatewayWorkcell {
     cc.max_datagram = brd.max_datagram;
     cc.dequeue_timeout_ns = 0;
     cc.robot_dof = world_.robot_model().dof;
+    cc.workcell_digest = gateway_->config().workcell_digest;  // the same cell as the gateway's
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, *c.link, clock_, *c.pipeline,
                                                       gc.capacity, cc, nullptr, 4096);
     c.config = cc;

@@ -25,6 +25,8 @@ TEST(CycleLog, EachCameraNamesTheKindOfItsClosestPiece) {
     cams[i].node_id = static_cast<std::uint16_t>(i + 1);
     cams[i].seen = true;
     cams[i].occupancy_valid = true;
+    cams[i].workcell_digest = 0xF0A0AE12u;
+    cams[i].workcell_same = true;
   }
   cams[0].level = 3;
   cams[0].use = fusion::CameraUse::kFused;
@@ -76,7 +78,8 @@ TEST(CycleLog, TheWidestLineFitsTheCapacityForItsCameras) {
       c.node_id = std::numeric_limits<std::uint16_t>::max();
       c.level = std::numeric_limits<int>::min();
       c.seen = true;
-      c.occupancy_valid = false;  // "unusable": the longest state
+      c.workcell_digest = 1;
+      c.workcell_same = false;  // "other_workcell": the longest state
       c.age_ns = kMax;
       c.use = fusion::CameraUse::kImplausible;
       c.has_closest = true;
