@@ -134,10 +134,14 @@ std::size_t CameraIntake::poll(std::uint64_t now_ns, std::size_t max_datagrams) 
     s.has_peer = true;
     s.peer = from;
     s.lost_messages += rx.lost_before;
+    if (rx.session_restart) s.has_status = false;  // the old session's word is not the new one's
     if (rx.header.type == wire::PayloadType::kCameraStatus) {
-      if (wire::decode_camera_status(rx.payload, s.status) == wire::Error::kOk) {
-        s.has_status = true;
+      s.has_status = wire::decode_camera_status(rx.payload, s.status) == wire::Error::kOk;
+      if (s.has_status) {
+        s.status_session = rx.header.session;
         s.status_ns = now_ns;
+      } else {
+        ++s.invalid_streak;  // a layout this gateway does not know: that camera is not verified
       }
       continue;
     }

@@ -52,8 +52,11 @@ struct CameraLinkState {
   bool has_thresholds = false;
   CameraThresholds thresholds;
   std::uint64_t thresholds_consumed = 0;
+  // The newest status of the camera's current session (cleared when a new session starts, or
+  // when a status of it does not decode): what it says holds for that session's frames only.
   bool has_status = false;
   wire::CameraStatus status{};
+  std::uint32_t status_session = 0;
   std::uint64_t status_ns = 0;
   std::uint32_t invalid_streak = 0;  // rejected messages since the last accepted frame
   std::uint64_t address_masquerades = 0;

@@ -35,7 +35,9 @@ ctl::LimitReason reason_for(std::uint32_t faults, SafetyState state) {
     return ctl::LimitReason::kCameraInvalid;
   }
   if (faults & fault::kOverrun) return ctl::LimitReason::kOverrun;
-  if (faults & fault::kNoDistance) return ctl::LimitReason::kConfiguration;
+  if (faults & (fault::kNoDistance | fault::kCameraWorkcell)) {
+    return ctl::LimitReason::kConfiguration;
+  }
   if (faults != 0 || state != SafetyState::kMonitoring) return ctl::LimitReason::kStartup;
   return ctl::LimitReason::kSeparation;
 }
@@ -213,7 +215,11 @@ void Gateway::complete_cameras(std::uint64_t now) {
     st.silent = !st.seen || now - ls.frame.received_ns > bound || st.age_ns > bound + period_ns;
     st.invalid =
         ls.invalid_streak > static_cast<std::uint32_t>(config_.fail_safe.max_invalid_frames);
-    st.workcell_digest = ls.has_status ? ls.status.workcell_digest : 0;
+    // The digest of the session whose frames are used: a restarted camera's old status says
+    // nothing about the file it runs now.
+    const bool status_of_frames =
+        ls.has_status && ls.has_frame && ls.status_session == ls.frame.header.session;
+    st.workcell_digest = status_of_frames ? ls.status.workcell_digest : 0;
     st.workcell_same = st.workcell_digest != 0 && st.workcell_digest == config_.workcell_digest;
     st.rejected = intake_->stats(i).rejected() + ls.address_masquerades;
     st.lost = intake_->stats(i).lost_messages;

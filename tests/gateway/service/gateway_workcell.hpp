@@ -15,6 +15,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@
 #include "shared/camera/workcell_digest.hpp"
 #include "shared/controller/controller_end.hpp"
 #include "shared/pipeline/camera_pipeline.hpp"
+#include "shared/wire/fragment.hpp"
+#include "shared/wire/message.hpp"
 
 namespace vigil::gateway::test {
 
@@ -49,6 +52,42 @@ struct SimCamera {
   std::unique_ptr<firmware::CameraCycle> cycle;
   firmware::CycleConfig config;
   pipeline::PipelineCapacity capacity;
+};
+
+// Forwards every datagram of a camera's link except the fragments of messages of one payload type
+// while `drop` is set (the message header, with its type, is at the start of fragment 0, which
+// the sender sends first): lost on the network, as far as the camera knows.
+class MessageDropper final : public hal::DatagramLink {
+ public:
+  MessageDropper(hal::DatagramLink& inner, wire::PayloadType type) : inner_(inner), type_(type) {}
+  hal::LinkResult send(std::span<const std::byte> d) override {
+    wire::FragmentHeader h;
+    std::span<const std::byte> slice;
+    if (drop && wire::parse_fragment(d, h, slice) == wire::Error::kOk) {
+      if (h.index == 0 && slice.size() > wire::msg_layout::kType &&
+          std::to_integer<unsigned>(slice[wire::msg_layout::kType]) ==
+              static_cast<unsigned>(type_)) {
+        dropping_.insert(h.sequence);
+      }
+      if (dropping_.count(h.sequence) != 0) {
+        ++dropped;
+        return {hal::LinkStatus::kOk, d.size()};
+      }
+    }
+    return inner_.send(d);
+  }
+  hal::LinkResult receive(std::span<std::byte> buffer) override { return inner_.receive(buffer); }
+  std::size_t max_datagram() const override { return inner_.max_datagram(); }
+  const hal::LinkStats& stats() const override { return inner_.stats(); }
+  std::string_view last_error() const override { return inner_.last_error(); }
+
+  bool drop = true;
+  long dropped = 0;
+
+ private:
+  hal::DatagramLink& inner_;
+  wire::PayloadType type_;
+  std::set<std::uint32_t> dropping_;
 };
 
 class GatewayWorkcell {

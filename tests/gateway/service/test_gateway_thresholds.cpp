@@ -7,49 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <set>
 #include <string>
 
-#include "shared/wire/fragment.hpp"
-#include "shared/wire/message.hpp"
 #include "tests/gateway/service/gateway_workcell.hpp"
 
 namespace vigil::gateway::test {
 namespace {
-
-// Forwards every datagram except the fragments of type-6 messages while `drop` is set (the
-// message header, with its type, is at the start of fragment 0, which the sender sends first).
-class ThresholdsDropper final : public hal::DatagramLink {
- public:
-  explicit ThresholdsDropper(hal::DatagramLink& inner) : inner_(inner) {}
-  hal::LinkResult send(std::span<const std::byte> d) override {
-    wire::FragmentHeader h;
-    std::span<const std::byte> slice;
-    if (drop && wire::parse_fragment(d, h, slice) == wire::Error::kOk) {
-      if (h.index == 0 && slice.size() > wire::msg_layout::kType &&
-          std::to_integer<unsigned>(slice[wire::msg_layout::kType]) ==
-              static_cast<unsigned>(wire::PayloadType::kForegroundThresholds)) {
-        dropping_.insert(h.sequence);
-      }
-      if (dropping_.count(h.sequence) != 0) {
-        ++dropped;
-        return {hal::LinkStatus::kOk, d.size()};  // lost on the network, as far as it knows
-      }
-    }
-    return inner_.send(d);
-  }
-  hal::LinkResult receive(std::span<std::byte> buffer) override { return inner_.receive(buffer); }
-  std::size_t max_datagram() const override { return inner_.max_datagram(); }
-  const hal::LinkStats& stats() const override { return inner_.stats(); }
-  std::string_view last_error() const override { return inner_.last_error(); }
-
-  bool drop = true;
-  long dropped = 0;
-
- private:
-  hal::DatagramLink& inner_;
-  std::set<std::uint32_t> dropping_;
-};
 
 TEST(GatewayThresholds, ARestartedCamerasLostThresholdsAreNotTakenFromItsOldSession) {
   GatewayWorkcell cell(std::string(VIGIL_SOURCE_DIR) +
@@ -76,7 +39,7 @@ TEST(GatewayThresholds, ARestartedCamerasLostThresholdsAreNotTakenFromItsOldSess
   ASSERT_NE(generation, 0);
 
   // Restart; the new session's thresholds (same generation: the camera did not relearn) lost.
-  ThresholdsDropper dropper(cell.camera_link(0));
+  MessageDropper dropper(cell.camera_link(0), wire::PayloadType::kForegroundThresholds);
   cell.restart_camera(0, &dropper);
   run(0.5);
   EXPECT_GT(dropper.dropped, 0);
