@@ -74,7 +74,8 @@ bool same_file(const std::string& a, const std::string& b) {
 // and leaves out at level 5; it must be the gateway's. A smaller monitored volume, another robot
 // or base, or a guard the gateway lacks would make the camera's pieces or distance disagree with
 // the fusion's, silently. The guards as a set: their order does not matter.
-void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const cam::Workcell& w) {
+void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const cam::Workcell& w,
+                         std::uint32_t digest) {
   if (!c.file.workcell) {
     entry.fail_member("file", c.file.path +
                                   ": no workcell block (the gateway checks that the camera's is "
@@ -98,6 +99,14 @@ void check_same_workcell(const YamlNode& entry, const GatewayCamera& c, const ca
   same_guards = same_guards && within(cw.guarded_volumes, w.guarded_volumes) &&
                 within(w.guarded_volumes, cw.guarded_volumes);
   if (!same_guards) differs("guarded_volumes");
+  // What the camera will send (PROTOCOL.md 5.5.1) is compared exactly: values within the
+  // tolerance above that round to another micrometre, or a guard listed twice, would stop the
+  // robot at run time instead of here.
+  if (cam::workcell_digest(cw) != digest) {
+    entry.fail_member("file", c.file.path +
+                                  ": the workcell's digest (PROTOCOL.md 5.5.1) differs from the "
+                                  "gateway's: write its values exactly as the gateway's");
+  }
 }
 
 ControllerConfig parse_controller(const YamlNode& n, const std::string& directory) {
@@ -159,7 +168,7 @@ GatewayConfig from_root(const YamlNode& root, const std::string& source_name,
   const YamlNode cams = root.get("cameras");
   for (const YamlNode& c : cams.items(1, 64)) {
     GatewayCamera cam = parse_camera(c, directory, default_board);
-    check_same_workcell(c, cam, g.workcell);
+    check_same_workcell(c, cam, g.workcell, g.workcell_digest);
     if (cam.file.node_id == g.node_id) {
       c.fail_member("file", "camera node_id " + std::to_string(cam.file.node_id) +
                                 " is the gateway's node_id");

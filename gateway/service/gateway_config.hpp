@@ -16,7 +16,7 @@
 //   camera_board: ../boards/sim-host/board.yaml   # the cameras' board: capacities, datagram size
 //   cameras:                      # camera files: calibration, node id, type, frame rate, level;
 //                                 # a camera file's own workcell (monitored volume, robot base,
-//                                 # guarded volumes) must be the one above: else an error;
+//                                 # URDF, guarded volumes) must be the one above: else an error;
 //                                 # at run time each camera's status digest of the cell it runs
 //                                 # must be the one of the cell above (PROTOCOL.md 5.5.1)
 //     - {file: cams/pmd1.yaml, level: 5}   # level overrides the camera file's; `board` the

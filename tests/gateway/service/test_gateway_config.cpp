@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "shared/camera/workcell_digest.hpp"
 #include "shared/config/error.hpp"
 
 namespace vigil::gateway {
@@ -58,6 +59,8 @@ TEST(GatewayConfig, ReadsTheExample) {
   EXPECT_DOUBLE_EQ(g.fail_safe.recovery_s, 1.0);
   EXPECT_DOUBLE_EQ(g.ssm.max_tool_speed_mps, 2.0);
   EXPECT_GT(g.workcell.monitored_volume.max.z(), 2.9);
+  EXPECT_NE(g.workcell_digest, 0u);  // what each camera's status must carry
+  EXPECT_EQ(g.workcell_digest, cam::workcell_digest(g.workcell));
   EXPECT_TRUE(g.workcell.guarded_volumes.empty());  // optional
 }
 
@@ -152,6 +155,16 @@ TEST(GatewayConfig, CameraWorkcellsMustBeTheGateways) {
       good_text(), base,
       base + "\n  guarded_volumes:\n" + kGuard + other_guard.substr(0, other_guard.size() - 1));
   EXPECT_EQ(error_of(with_cameras(two, "", "  guarded_volumes:\n" + other_guard + kGuard)), "");
+  // Refused by the digest the camera will send (PROTOCOL.md 5.5.1), which the set comparison
+  // lets through: {A, A, B} against {A, B, B}.
+  const std::string aab = replace(good_text(), base,
+                                  base + "\n  guarded_volumes:\n" + kGuard + kGuard +
+                                      other_guard.substr(0, other_guard.size() - 1));
+  const std::string twice =
+      error_of(with_cameras(aab, "", "  guarded_volumes:\n" + kGuard + other_guard + other_guard));
+  EXPECT_NE(twice.find("_pmd1.yaml: the workcell's digest (PROTOCOL.md 5.5.1) differs"),
+            std::string::npos)
+      << twice;
 }
 
 TEST(GatewayConfig, ErrorsNameFileLineKeyAndReason) {

@@ -1,9 +1,11 @@
 // The workcell digest a camera sends in its status (PROTOCOL.md 5.5.1): the byte layout and the
-// digest of the page's example, which an independent implementation (workcell_digest_vector.py,
-// bitwise CRC-32C over struct.pack'ed fields) computes too; what changes it and what must not.
+// digest of the page's example, which an independent implementation (workcell_digest_vector.py:
+// struct.pack and the textbook CRC-32C) computes too; what changes it and what must not.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
-#include <unistd.h>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -75,10 +77,60 @@ TEST(WorkcellDigest, EachPartOfTheCellCountsAndFileNoiseDoesNot) {
   w.monitored_volume.min.x() = -2.5 + 1e-12;
   w.robot_base.linear()(0, 0) = 6.123233995736766e-17;  // cos(pi/2)
   EXPECT_EQ(workcell_digest(w, kUrdf), d);
+  // Halves round away from zero (1.5e-6 x 1e6 is 1.5 exactly in binary64).
+  w = example();
+  w.monitored_volume.min.x() = -1.5e-6;
+  w.monitored_volume.max.x() = 1.5e-6;
+  const std::vector<std::byte> halves = workcell_digest_bytes(w, kUrdf);
+  EXPECT_EQ(i64_at(halves, 4), -2);
+  EXPECT_EQ(i64_at(halves, 4 + 3 * 8), 2);
   // The URDF path is not part of it; its content is.
   w = example();
   w.robot_urdf = "/somewhere/else.urdf";
   EXPECT_EQ(workcell_digest(w, kUrdf), d);
+}
+
+// 0 on the wire means "no digest", so a cell whose CRC is 0 must digest to 1. Such a cell: the
+// CRC is affine in the URDF's last 4 bytes (and invertible in them: a 32-bit CRC detects every
+// 32-bit burst), so they are solved for over GF(2).
+TEST(WorkcellDigest, ACellWhoseCrcIsZeroDigestsToOne) {
+  Workcell w = example();
+  w.guarded_volumes.clear();
+  std::string urdf = std::string(kUrdf) + "<!--XXXX-->";
+  const std::size_t at = urdf.size() - 7;  // the four X
+  const auto crc_with = [&](std::uint32_t x) {
+    for (int i = 0; i < 4; ++i)
+      urdf[at + static_cast<std::size_t>(i)] = static_cast<char>((x >> (8 * i)) & 0xFFu);
+    return wire::crc32c(workcell_digest_bytes(w, urdf));
+  };
+  const std::uint32_t c = crc_with(0);
+  std::array<std::uint32_t, 32> col{};  // column i: the CRC's change for bit i of x
+  for (int i = 0; i < 32; ++i)
+    col[static_cast<std::size_t>(i)] = crc_with(1u << i) ^ c;
+  // Gauss-Jordan on rows of [A | c]: row r is bit r of every column, and of c.
+  std::array<std::uint64_t, 32> rows{};
+  for (int r = 0; r < 32; ++r) {
+    for (int i = 0; i < 32; ++i)
+      rows[static_cast<std::size_t>(r)] |=
+          std::uint64_t{(col[static_cast<std::size_t>(i)] >> r) & 1u} << i;
+    rows[static_cast<std::size_t>(r)] |= std::uint64_t{(c >> r) & 1u} << 32;
+  }
+  for (int i = 0; i < 32; ++i) {
+    int pivot = i;
+    while (pivot < 32 && ((rows[static_cast<std::size_t>(pivot)] >> i) & 1u) == 0)
+      ++pivot;
+    ASSERT_LT(pivot, 32) << "not invertible";
+    std::swap(rows[static_cast<std::size_t>(i)], rows[static_cast<std::size_t>(pivot)]);
+    for (int r = 0; r < 32; ++r) {
+      if (r != i && ((rows[static_cast<std::size_t>(r)] >> i) & 1u) != 0)
+        rows[static_cast<std::size_t>(r)] ^= rows[static_cast<std::size_t>(i)];
+    }
+  }
+  std::uint32_t x = 0;
+  for (int i = 0; i < 32; ++i)
+    x |= static_cast<std::uint32_t>((rows[static_cast<std::size_t>(i)] >> 32) & 1u) << i;
+  ASSERT_EQ(crc_with(x), 0u);
+  EXPECT_EQ(workcell_digest(w, urdf), 1u);
 }
 
 TEST(WorkcellDigest, ReadsTheUrdfAndNamesItWhenItCannot) {

@@ -47,10 +47,10 @@ def scenario_digest(path):
         s = yaml.safe_load(f)
     box = lambda b: [float(v) for v in b["min"]] + [float(v) for v in b["max"]]  # noqa: E731
     robot = s["robot"]
-    base = robot.get("base", {})
+    base = robot.get("base") or {}
     rows = base_rows_from_xyz_rpy([float(v) for v in base.get("position", [0, 0, 0])],
                                   [float(v) for v in base.get("rpy", [0, 0, 0])])
     with open(os.path.join(os.path.dirname(path), robot["urdf"]), "rb") as f:
         urdf = f.read()
     return digest(box(s["monitored_volume"]), rows, urdf,
-                  [box(g) for g in s.get("guarded_volumes", [])])
+                  [box(g) for g in s.get("guarded_volumes") or []])

@@ -10,6 +10,7 @@
 #include "hal/sim/hil/runner/run_files.hpp"
 #include "hal/sim/scenario.hpp"
 #include "shared/camera/camera_file.hpp"
+#include "shared/camera/workcell_digest.hpp"
 #include "shared/config/yaml_reader.hpp"
 #include "tests/hal/sim/sim_test_util.hpp"
 
@@ -77,6 +78,40 @@ TEST(RunFiles, CameraFilesCarryTheScenariosGuardedVolumes) {
     EXPECT_EQ(f.workcell->guarded_volumes[0].max, guarded.guarded_volumes[0].max) << c.id;
     EXPECT_EQ(f.workcell->monitored_volume.max, guarded.monitored_volume.max) << c.id;
   }
+}
+
+// The digest each camera sends (PROTOCOL.md 5.5.1) must be the gateway's: vigil-cam --scenario
+// digests the scenario's workcell, the gateway its gateway.yaml; the camera files too. With a
+// rotated, offset base (written as a 4 x 4 matrix, read back) and two guards.
+TEST(RunFiles, EveryFileDigestsToTheWorkcellTheCamerasRun) {
+  sim::test_util::TempDir dir("vigil_test_run_files_digest_");
+  std::string text = demo_text();
+  const std::string base = "base: {position: [0, 0, 0], rpy: [0, 0, 0]}";
+  const auto at = text.find(base);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, base.size(), "base: {position: [0.1, -0.05, 0.02], rpy: [0.01, -0.02, 0.7]}");
+  const std::string mv = "monitored_volume: {min: [-2, -2, 0], max: [2, 2, 3]}";
+  text.insert(text.find(mv) + mv.size(),
+              "\nguarded_volumes:\n  - {min: [1.25, 1.25, 0], max: [1.95, 1.95, 0.75]}\n"
+              "  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}");
+  const sim::Scenario sc = sim::parse_scenario(text, "demo.yaml", kScenarios);
+  // As camera_setup.cpp builds it for vigil-cam --scenario.
+  const std::uint32_t cam_digest = cam::workcell_digest(cam::Workcell{
+      sc.monitored_volume, sc.robot.urdf.string(), sc.robot.base_to_world, sc.guarded_volumes});
+  EXPECT_EQ(cam::workcell_digest(written_workcell(sc, dir.path())), cam_digest);
+  write_run_files(sc, dir.path(), std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml",
+                  7700);
+  for (const auto& c : sc.cameras) {
+    const cam::CameraFile f =
+        cam::load_camera_file((dir.path() / "cameras" / c.id / "camera.yaml").string());
+    ASSERT_TRUE(f.workcell.has_value()) << c.id;
+    EXPECT_EQ(cam::workcell_digest(*f.workcell), cam_digest) << c.id;
+  }
+  // And the base is not the identity, so its rows count.
+  const sim::Scenario plain = sim::parse_scenario(demo_text(), "demo.yaml", kScenarios);
+  EXPECT_NE(cam::workcell_digest(cam::Workcell{sc.monitored_volume, sc.robot.urdf.string(),
+                                               plain.robot.base_to_world, sc.guarded_volumes}),
+            cam_digest);
 }
 
 }  // namespace
