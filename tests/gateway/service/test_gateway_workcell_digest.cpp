@@ -6,6 +6,7 @@
 // of that session shows the gateway's own cell.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "gateway/service/cycle_log.hpp"
@@ -49,6 +50,11 @@ Stretch run(GatewayWorkcell& cell, double seconds, bool restarted) {
       EXPECT_LE(c.distance_at_send_m, cell.truth_at(c.t_ns) + 1e-6);
     }
   }
+  std::printf(
+      "%.1f s: %d cycles, %d monitoring; %d after the new session's first frame, %d of "
+      "them monitoring; camera %s\n",
+      seconds, r.cycles, r.monitoring, r.after_new_frame, r.monitoring_after_new_frame,
+      r.state.c_str());
   return r;
 }
 
