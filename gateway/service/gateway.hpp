@@ -44,9 +44,10 @@ struct CameraCycleStatus {
   completion::CompletionError error = completion::CompletionError::kOk;
   std::uint64_t rejected = 0;  // black-channel rejections so far (+ address masquerades)
   std::uint64_t lost = 0;      // messages lost (sequence gaps)
-  // The workcell digest of the camera's newest status (0: none yet, or a camera that sends none)
-  // and whether it is the gateway's (PROTOCOL.md 5.5.1): until it is, the camera's workcell is
-  // not known to be this one and the gateway stays in protective stop (fault::kCameraWorkcell).
+  // The workcell digest of the camera's newest status of the session whose frames are used (0:
+  // none yet, or a camera that sends none) and whether it is the gateway's (PROTOCOL.md 5.5.1):
+  // until it is, the camera's workcell is not known to be this one and the gateway stays in
+  // protective stop (fault::kCameraWorkcell).
   std::uint32_t workcell_digest = 0;
   bool workcell_same = false;
 };
