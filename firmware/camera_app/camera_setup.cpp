@@ -160,9 +160,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
     volume = rt->world->scenario().monitored_volume;
     guards = rt->world->scenario().guarded_volumes;
     level = cams[index].level;
-    const sim::Scenario& sc = rt->world->scenario();
-    digest = cam::workcell_digest(
-        cam::Workcell{volume, sc.robot.urdf.string(), sc.robot.base_to_world, guards});
+    digest = cam::workcell_digest(sim::workcell_of(rt->world->scenario()));
   } else {
     if (rt->board.backend == board::Backend::kSim) {
       throw SetupError(rt->board.path +

@@ -424,4 +424,9 @@ Scenario parse_scenario(const std::string& text, const std::string& source_name,
   return parse_root(config::YamlNode::parse(text, source_name), base_dir);
 }
 
+cam::Workcell workcell_of(const Scenario& s) {
+  return cam::Workcell{s.monitored_volume, s.robot.urdf.string(), s.robot.base_to_world,
+                       s.guarded_volumes};
+}
+
 }  // namespace vigil::sim

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "shared/camera/camera_file.hpp"
 #include "shared/camera/camera_model.hpp"
 #include "shared/config/error.hpp"
 #include "shared/geometry/types.hpp"
@@ -122,5 +123,9 @@ Scenario load_scenario(const std::filesystem::path& path);
 // relative paths.
 Scenario parse_scenario(const std::string& text, const std::string& source_name,
                         const std::filesystem::path& base_dir);
+
+// The scenario's workcell as a camera of it runs it (vigil-cam --scenario): monitored volume, robot
+// URDF and base, guarded volumes; what its workcell digest is taken of (PROTOCOL.md 5.5.1).
+cam::Workcell workcell_of(const Scenario& s);
 
 }  // namespace vigil::sim

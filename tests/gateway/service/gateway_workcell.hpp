@@ -107,9 +107,7 @@ class GatewayWorkcell {
     g.path = scenario_path;
     g.listen = {{127, 0, 0, 1}, 0};
     g.cycle_s = 0.01;
-    g.workcell.monitored_volume = sc.monitored_volume;
-    g.workcell.robot_urdf = sc.robot.urdf.string();
-    g.workcell.robot_base = sc.robot.base_to_world;
+    g.workcell = sim::workcell_of(sc);
     g.workcell_digest = cam::workcell_digest(g.workcell);
     g.ssm = test_ssm();
     g.controller.transport = Transport::kSocketCan;

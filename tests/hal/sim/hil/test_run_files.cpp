@@ -95,9 +95,8 @@ TEST(RunFiles, EveryFileDigestsToTheWorkcellTheCamerasRun) {
               "\nguarded_volumes:\n  - {min: [1.25, 1.25, 0], max: [1.95, 1.95, 0.75]}\n"
               "  - {min: [-0.8, -0.8, 0], max: [0.8, 0.8, 0.5]}");
   const sim::Scenario sc = sim::parse_scenario(text, "demo.yaml", kScenarios);
-  // As camera_setup.cpp builds it for vigil-cam --scenario.
-  const std::uint32_t cam_digest = cam::workcell_digest(cam::Workcell{
-      sc.monitored_volume, sc.robot.urdf.string(), sc.robot.base_to_world, sc.guarded_volumes});
+  // What vigil-cam --scenario digests (camera_setup.cpp).
+  const std::uint32_t cam_digest = cam::workcell_digest(sim::workcell_of(sc));
   EXPECT_EQ(cam::workcell_digest(written_workcell(sc, dir.path())), cam_digest);
   write_run_files(sc, dir.path(), std::string(VIGIL_SOURCE_DIR) + "/boards/sim-host/board.yaml",
                   7700);
@@ -108,10 +107,10 @@ TEST(RunFiles, EveryFileDigestsToTheWorkcellTheCamerasRun) {
     EXPECT_EQ(cam::workcell_digest(*f.workcell), cam_digest) << c.id;
   }
   // And the base is not the identity, so its rows count.
-  const sim::Scenario plain = sim::parse_scenario(demo_text(), "demo.yaml", kScenarios);
-  EXPECT_NE(cam::workcell_digest(cam::Workcell{sc.monitored_volume, sc.robot.urdf.string(),
-                                               plain.robot.base_to_world, sc.guarded_volumes}),
-            cam_digest);
+  cam::Workcell plain_base = sim::workcell_of(sc);
+  plain_base.robot_base =
+      sim::parse_scenario(demo_text(), "demo.yaml", kScenarios).robot.base_to_world;
+  EXPECT_NE(cam::workcell_digest(plain_base), cam_digest);
 }
 
 }  // namespace
