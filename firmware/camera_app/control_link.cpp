@@ -1,5 +1,6 @@
 #include "firmware/camera_app/control_link.hpp"
 
+#include <algorithm>
 #include <array>
 #include <span>
 
@@ -94,10 +95,14 @@ void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {
         ++counters_.decode_errors;
         return;
       }
-      // Transit time on the camera network is neglected (loopback / one switch: well below the
-      // reference's stated uncertainty); the offset maps the local clock onto the gateway's.
-      offset_ns_ =
-          static_cast<std::int64_t>(t.reference_ns) - static_cast<std::int64_t>(local_now_ns);
+      // A lower bound of the offset (control_link.hpp); the largest one of this time base.
+      const std::int64_t bound = static_cast<std::int64_t>(t.reference_ns) -
+                                 static_cast<std::int64_t>(t.uncertainty_ns) -
+                                 static_cast<std::int64_t>(local_now_ns);
+      const bool same_base = synchronised_ && t.time_base_id == time_base_id_;
+      offset_ns_ = same_base ? std::max(offset_at(local_now_ns), bound) : bound;
+      offset_local_ns_ = local_now_ns;
+      time_base_id_ = t.time_base_id;
       synchronised_ = true;
       ++counters_.time_references;
       return;

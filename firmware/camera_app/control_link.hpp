@@ -46,11 +46,31 @@ class ControlLink {
     return config_;
   }
 
-  // Time base: gateway time = local time + offset once a time reference arrived.
+  // Time base: gateway time = local time + offset once a time reference arrived. A reference is
+  // read after the gateway sealed it, so its reference time (less its stated uncertainty) minus
+  // the local time of reading is a lower bound of the true offset: the transit and the wait until
+  // this poll count against it, never for it. The offset kept is the largest such bound, less
+  // what the two clocks may have drifted apart since (kClockDriftPpm), so that a capture stamped
+  // with it lies at or before the gateway's time of that instant: a frame may look older than it
+  // is, never younger (gateway/fusion grows every piece by its age). The newest bound alone would
+  // carry the whole wait until the poll: up to a frame period (100 ms at 10 fps) of age on every
+  // frame. A new time base id starts over.
   bool synchronised() const { return synchronised_; }
   std::uint64_t to_system_time(std::uint64_t local_ns) const {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(local_ns) + offset_ns_);
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(local_ns) + offset_at(local_ns));
   }
+  // The offset bound at local time local_ns (O(1)); 0 before the first reference.
+  std::int64_t offset_at(std::uint64_t local_ns) const {
+    if (!synchronised_) return 0;
+    const std::uint64_t dt =
+        local_ns > offset_local_ns_ ? local_ns - offset_local_ns_ : offset_local_ns_ - local_ns;
+    return offset_ns_ - static_cast<std::int64_t>(dt / (1'000'000 / kClockDriftPpm));
+  }
+  // Bound of the relative rate of the camera's and the gateway's clocks: two crystals within
+  // +-100 ppm each.
+  static constexpr std::uint64_t kClockDriftPpm = 200;
+
+  // The reverse mapping at the current bound (system time - offset); for tests and logs.
   std::uint64_t to_local_time(std::uint64_t system_ns) const {
     return static_cast<std::uint64_t>(static_cast<std::int64_t>(system_ns) - offset_ns_);
   }
@@ -73,7 +93,9 @@ class ControlLink {
   wire::Configuration config_{};
   bool config_pending_ = false;
   bool synchronised_ = false;
-  std::int64_t offset_ns_ = 0;
+  std::uint32_t time_base_id_ = 0;
+  std::int64_t offset_ns_ = 0;         // the bound at offset_local_ns_
+  std::uint64_t offset_local_ns_ = 0;  // local time of the last reference
   ControlCounters counters_;
 };
 

@@ -59,7 +59,8 @@ Gateway::Gateway(const GatewayConfig& config, hal::CanTransport& controller, hal
             return rx;
           }(),
           clock.now_ns()),
-      fail_safe_(seconds_to_ns(config.fail_safe.recovery_s)) {
+      fail_safe_(seconds_to_ns(config.fail_safe.recovery_s)),
+      time_base_id_(session) {
   robot_ = robot::load_urdf(config.workcell.robot_urdf);
   robot_.base_to_world = config.workcell.robot_base;
   std::uint64_t slowest_period = 0;
@@ -142,7 +143,6 @@ bool Gateway::set_camera_level(std::size_t camera, int level) {
 
 void Gateway::talk_to_cameras(std::uint64_t now) {
   const bool new_joints = !joints_.empty() && joints_.newest().sequence != joints_sent_;
-  const bool time_ref = now - last_time_ref_ns_ >= kSecond || last_time_ref_ns_ == 0;
   const bool resend_config = now - last_config_ns_ >= kSecond / 4 || last_config_ns_ == 0;
   for (std::size_t i = 0; i < completers_.size(); ++i) {
     const CameraLinkState& s = intake_->state(i);
@@ -153,7 +153,10 @@ void Gateway::talk_to_cameras(std::uint64_t now) {
       intake_->send_robot_state(
           i, info, std::span<const double>(j.q.data(), static_cast<std::size_t>(j.dof)), now);
     }
-    if (time_ref) intake_->send_time_reference(i, {now, time_base_id_, 1000}, now);
+    // Every cycle: a camera keeps the tightest of the lower bounds its references give
+    // (firmware/camera_app/control_link.hpp), and the freshest one it reads at a frame is at
+    // most a cycle old. One 92-byte datagram per camera and cycle.
+    intake_->send_time_reference(i, {now, time_base_id_, 1000}, now);
     const std::uint32_t id = (config_id_ << 8) | static_cast<std::uint32_t>(i + 1);
     const bool acked = s.has_status && s.status.config_id == id;
     if (!acked && resend_config) {
@@ -170,7 +173,6 @@ void Gateway::talk_to_cameras(std::uint64_t now) {
     }
   }
   if (new_joints) joints_sent_ = joints_.newest().sequence;
-  if (time_ref) last_time_ref_ns_ = now;
   if (resend_config) last_config_ns_ = now;
 }
 

@@ -152,7 +152,6 @@ class Gateway {
   std::uint64_t cycle_count_ = 0;
   std::uint64_t last_tref_ns_ = 0;
   std::uint64_t last_config_ns_ = 0;
-  std::uint64_t last_time_ref_ns_ = 0;
   std::uint64_t last_cycle_end_ns_ = 0;
   // Tool speeds allowed in the last cycles (S_r: the robot may still move at the highest).
   std::array<double, 128> allowed_{};
@@ -165,7 +164,7 @@ class Gateway {
   bool fused_have_zone_ = false;
   std::size_t fused_n_occ_ = 0;
   std::uint32_t config_id_ = 1;
-  std::uint32_t time_base_id_ = 1;
+  std::uint32_t time_base_id_ = 1;  // this process's session: cameras start their time over
 };
 
 }  // namespace vigil::gateway

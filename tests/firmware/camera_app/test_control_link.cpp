@@ -57,8 +57,9 @@ TEST(ControlLink, TakesRobotStateConfigurationAndTime) {
   EXPECT_EQ(control.take_configuration(), c);
   EXPECT_FALSE(control.configuration_pending());
   ASSERT_TRUE(control.synchronised());
-  EXPECT_EQ(control.to_system_time(500'000), 2'000'000u);
-  EXPECT_EQ(control.to_local_time(2'000'010), 500'010u);
+  // The reference less its stated uncertainty (100 ns), read at local 500 us.
+  EXPECT_EQ(control.to_system_time(500'000), 1'999'900u);
+  EXPECT_EQ(control.to_local_time(1'999'910), 500'010u);
   EXPECT_EQ(control.wire_faults(), 0u);
 }
 
@@ -87,6 +88,49 @@ TEST(ControlLink, RejectsMasqueradeCorruptionRepetitionAndWrongJointCount) {
   // passes the wire and is refused by the camera.
   EXPECT_EQ(control.counters().bad_joint_count + st.oversize + st.malformed, 1u);
   EXPECT_GE(control.wire_faults(), 3u);
+}
+
+// Gateway time = local + 1 s exactly. Each reference is read some time after it was sealed (the
+// wait until the camera's next frame); the camera must keep the tightest of the lower bounds they
+// give, never a bound above the true offset, and forget them when the time base restarts.
+TEST(ControlLink, TimeOffsetIsTheTightestLowerBound) {
+  constexpr std::uint64_t kTrue = 1'000'000'000;
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  wire::Sender gw(kGateway, 77);
+  auto reference = [&](std::uint64_t sealed_local, std::uint64_t read_local, std::uint32_t base) {
+    const std::uint64_t ref = sealed_local + kTrue;
+    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, ref,
+                                  [&](std::span<std::byte> out) {
+                                    return wire::encode_time_reference({ref, base, 0}, out);
+                                  }));
+    control.poll(link, read_local);
+  };
+  auto error_at = [&](std::uint64_t local) {  // estimate - truth (<= 0: a frame looks older)
+    return static_cast<std::int64_t>(control.to_system_time(local)) -
+           static_cast<std::int64_t>(local + kTrue);
+  };
+  const std::uint64_t s = 1'000'000'000;
+  // Before any reference: the local clock as it is, however long the camera has been running
+  // (CLOCK_MONOTONIC counts from boot).
+  EXPECT_EQ(control.to_system_time(100'000 * s), 100'000 * s);
+  reference(10 * s, 10 * s + 90'000'000, 7);  // read 90 ms late
+  EXPECT_EQ(error_at(10 * s + 90'000'000), -90'000'000);
+  reference(11 * s, 11 * s + 2'000'000, 7);  // 2 ms late: tighter
+  const std::int64_t e = error_at(11 * s + 2'000'000);
+  EXPECT_EQ(e, -2'000'000);
+  reference(12 * s, 12 * s + 60'000'000, 7);  // 60 ms late: the 2 ms bound stays, less drift
+  const std::int64_t drift = static_cast<std::int64_t>(
+      (58'000'000 + s) / (1'000'000 / ControlLink::kClockDriftPpm));  // 1.058 s at 200 ppm
+  EXPECT_EQ(error_at(12 * s + 60'000'000), e - drift);
+  EXPECT_LE(error_at(12 * s + 60'000'000), 0);
+  // Between references the bound keeps decaying at the drift rate, both ways in time.
+  EXPECT_LT(error_at(20 * s), error_at(12 * s + 60'000'000));
+  EXPECT_LT(error_at(11 * s), error_at(12 * s + 60'000'000));
+  // A new time base (the gateway restarted): its first reference alone counts.
+  reference(13 * s, 13 * s + 80'000'000, 8);
+  EXPECT_EQ(error_at(13 * s + 80'000'000), -80'000'000);
+  EXPECT_EQ(control.counters().time_references, 4u);
 }
 
 TEST(ControlLink, GarbageNeverCrashes) {
