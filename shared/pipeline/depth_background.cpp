@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "shared/pipeline/noise_pool.hpp"
 #include "shared/pipeline/robust_median.hpp"
 
 #include "shared/pipeline/range_median.hpp"
@@ -17,12 +18,15 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Median and robust sigma (floored) of v[0..k), k >= 1; reorders v.
+// Median and robust sigma (floored) of v[0..k), k >= 1; reorders v. The MAD of k samples
+// underestimates: k / (k - 0.8) is its small-sample factor (Croux and Rousseeuw 1992; 1.3 % at
+// 64 frames, which the noise pooling measured as the bias of its bins' values).
 void robust_stats(float* v, std::size_t k, float min_sigma, float& med, float& sigma) {
   med = median(v, k);
   for (std::size_t j = 0; j < k; ++j)
     v[j] = std::abs(v[j] - med);
-  sigma = std::max(kMadToSigma * median(v, k), min_sigma);
+  const float small_sample = static_cast<float>(k) / (static_cast<float>(k) - 0.8f);
+  sigma = std::max(kMadToSigma * small_sample * median(v, k), min_sigma);
 }
 
 std::size_t pixel_count(int width, int height) {
@@ -196,6 +200,18 @@ DepthBackgroundModel DepthBackgroundLearner::finish() const {
     const std::size_t ka = gather(amplitude_samples_, i);  // of the same valid samples
     if (ka > 0)
       robust_stats(v.data(), ka, params_.min_sigma_amplitude, m.amplitude[i], m.amplitude_sigma[i]);
+  }
+  if (with_amplitude_ && params_.pool_noise) {
+    NoisePoolParams range_noise;  // sigma_1 / amplitude
+    m.pooled_range_sigmas = pool_noise(m.sigma_m, m.amplitude, m.valid_frames, m.min_valid_frames,
+                                       params_.min_sigma_m, range_noise)
+                                .pooled;
+    NoisePoolParams amplitude_noise;
+    amplitude_noise.exponent = 0.0;  // the same I/Q noise at every amplitude
+    m.pooled_amplitude_sigmas =
+        pool_noise(m.amplitude_sigma, m.amplitude, m.valid_frames, m.min_valid_frames,
+                   params_.min_sigma_amplitude, amplitude_noise)
+            .pooled;
   }
   return m;
 }

@@ -5,7 +5,11 @@
 // paper) give per pixel the median range of the valid samples and the noise as 1.4826 x their
 // median absolute deviation (robust to the flying pixels at static depth edges and to a passing
 // disturbance, unlike a mean and variance). A pixel valid in fewer than min_valid_frames frames
-// has an unknown background.
+// has an unknown background. With amplitude, each pixel's noise is then pooled with that of the
+// pixels of similar amplitude (noise_pool.hpp): a pixel's own estimate from 64 frames scatters
+// by 15 %, and the pixels it underestimates gave most of the false foreground (demo PMDs, empty
+// cell with the robot standing, 200 frames each: 4.1 false pixels per frame before, 0.8 after;
+// Gaussian noise at 4 sigma gives 0.6. test_segment_sim.cpp's far background: 0.031 % -> 0.006 %).
 //
 // Per frame, each pixel becomes one of (image.hpp):
 //   kInvalid     the sensor flag is 0, or the range is non-finite or <= 0;
@@ -52,6 +56,9 @@ struct DepthLearnParams {
   float min_sigma_m = 0.002f;  // floor of the noise estimate (a quiet pixel has MAD 0)
   float min_sigma_amplitude = 0.004f;  // floor of the amplitude noise (see above)
   bool median3x3 = false;  // filter training frames as DepthSegmentParams::median3x3 will
+  // Pool each pixel's range and amplitude noise with that of the pixels of similar amplitude
+  // (noise_pool.hpp: range noise ~ 1 / amplitude, amplitude noise constant); needs amplitude.
+  bool pool_noise = true;
 };
 
 struct DepthBackgroundModel {
@@ -67,6 +74,8 @@ struct DepthBackgroundModel {
   std::vector<float> amplitude_sigma;
   int frames = 0;  // training frames used
   int min_valid_frames = 0;
+  std::uint32_t pooled_range_sigmas = 0;      // pixels whose range noise is their bin's
+  std::uint32_t pooled_amplitude_sigmas = 0;  // ... amplitude noise
   bool known(std::size_t i) const { return valid_frames[i] >= min_valid_frames; }
 };
 
