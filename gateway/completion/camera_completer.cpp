@@ -389,7 +389,7 @@ bool CameraCompleter::virtual_part(std::uint64_t capture_ns, const pipeline::Rob
       depth_ ? pipeline::ImageView<const float>(width_, height_, zero_range_)
              : pipeline::ImageView<const float>{};
   const pipeline::FrameResult& r =
-      pipe_->complete(empty, range, meta_for(capture_ns, false), robot);
+      pipe_->complete_virtual(empty, range, meta_for(capture_ns, false), robot);
   const pipeline::Occupancy& occ = pipe_->occupancy();
   if (!r.ok || !occ.ok) return false;
   for (std::size_t i = 0; i < occ.hulls.size(); ++i) {

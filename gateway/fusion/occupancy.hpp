@@ -16,7 +16,7 @@ namespace vigil::fusion {
 enum class PieceKind : std::uint8_t {
   kUnknown,      // a detected object not explained by the robot: the cone behind its surface
   kUnseen,       // space the camera cannot see: rays with invalid depth, outside its view volume
-  kRobotShadow,  // the robot's virtual detection: the cone behind the rendered robot surface
+  kRobotShadow,  // the robot's virtual detection: the cone behind the robot's pixels
 };
 // "unknown", "unseen", "robot_shadow" (the names in cycles.jsonl).
 inline const char* to_string(PieceKind k) {

@@ -90,6 +90,7 @@ struct CameraPipeline::Impl {
     classes.assign(pixel_count, kInvalid);
     robot_range.assign(pixel_count, std::numeric_limits<float>::infinity());
     robot_mask.assign(pixel_count, 0);
+    robot_unmeasured.assign(pixel_count, 0);
     unseen_pixels.assign(pixel_count, 0);
     no_components.ok = true;
     // Detected objects, unseen regions, robot parts (level 5).
@@ -183,8 +184,7 @@ struct CameraPipeline::Impl {
           summarize(c, range, range.pixels.empty() ? ImageView<const float>{} : amplitude_view(df),
                     surface_margin());
       if (kind == wire::ObjectKind::kRobot) {
-        // The robot part's cone starts at the rendered robot surface.
-        rec.summary.min_range_m = robot_min_range(c);
+        rec.summary.min_start_m = robot_min_start(c, df);
         // Only the silhouette is used: a short pixel list is no loss here.
         rec.summary.flags = (c.overflow || c.silhouette_is_box) ? wire::object_flag::kMerged : 0;
       }
@@ -192,13 +192,37 @@ struct CameraPipeline::Impl {
     }
   }
 
-  // Nearest rendered robot range over a robot part's pixels.
-  float robot_min_range(const Component& c) const {
-    float m = std::numeric_limits<float>::infinity();
+  // Where a robot part's shadow cone starts (depth): the minimum over its pixels of the rendered
+  // robot range and, on the pixels B.a explained by a measurement, of that range or the measured
+  // one, whichever is nearer, less the pixel's surface margin (cone_hull.hpp), as a detected
+  // object's cone starts. B.a calls a pixel robot up to its tolerance (max(3 cm, 5 sigma): 10-20
+  // cm for a grey object 3 m away) in front of the robot, so such an object lies in front of the
+  // rendered surface; from the rendered surface alone the cone left it out of every piece of the
+  // camera (a ball 25 cm in front of the arm: test_robot_fringe.cpp). A kRobot pixel that was
+  // invalid measured nothing: the part's cone starts at the camera (0), so that a dark object in
+  // front of the robot lies in the shadow, as robot_render.hpp's residual (d) says. On the demo's
+  // PMDs about 100 of the robot's 5,000 pixels are such (mixed edge pixels), in most parts: the
+  // shadows then reach back to the camera, which costs the fusion 5 % (test_fusion_sim.cpp);
+  // separate cones for them cost four times as much. Colour: the whole cone.
+  double robot_min_start(const Component& c, const DepthFrame* df) const {
+    if (!depth || df == nullptr) return 0.0;
+    const float* amplitude = amplitude_view(df).pixels.data();
+    const SurfaceMargin margin = surface_margin();
+    double m = std::numeric_limits<double>::infinity();
     for (const Run& run : c.runs) {
-      const float* row = robot_range.data() + static_cast<std::size_t>(run.y) * width;
-      for (int x = run.x0; x <= run.x1; ++x)
-        m = std::min(m, row[x]);
+      const std::size_t base = static_cast<std::size_t>(run.y) * width;
+      for (int x = run.x0; x <= run.x1; ++x) {
+        const std::size_t i = base + static_cast<std::size_t>(x);
+        const float rr = robot_range[i];
+        if (classes[i] == kRobot && robot_unmeasured[i] != 0) return 0.0;
+        if (classes[i] == kRobot) {
+          const double mi =
+              amplitude != nullptr ? static_cast<double>(margin.at(amplitude[i])) : margin.fixed();
+          m = std::min(m, pixel_start_range(std::min(df->range_m[i], rr), mi));
+        } else {
+          m = std::min(m, static_cast<double>(rr));
+        }
+      }
     }
     return m;
   }
@@ -247,7 +271,10 @@ struct CameraPipeline::Impl {
 
   std::vector<std::uint8_t> classes;
   std::vector<float> robot_range;
-  std::vector<std::uint8_t> robot_mask;     // 1 where the rendered robot is (virtual detection)
+  std::vector<std::uint8_t> robot_mask;  // 1 where the rendered robot is (virtual detection)
+  // Depth: 1 where a pixel was invalid before B.a made it kRobot (robot_min_start()).
+  std::vector<std::uint8_t> robot_unmeasured;
+  bool whole_robot_cones = false;           // complete_virtual()
   std::vector<std::uint8_t> unseen_pixels;  // A.b input of the unseen regions (unseen_mask)
   Labeller detected;
   Labeller unseen;
@@ -542,10 +569,11 @@ std::size_t CameraPipeline::Impl::build_hulls(FrameResult& r, std::size_t n, con
   for (std::size_t i = 0; i < n; ++i) {
     const ObjectRecord& rec = records[i];
     if (rec.kind == wire::ObjectKind::kRobot) {
-      // The robot's virtual detection (its shadow cone): whole silhouette, from its surface.
+      // The robot's virtual detection (its shadow cone): whole silhouette, from where anything
+      // B.a called robot may be (robot_min_start()).
       add_cone(slot, rec.component->silhouette,
-               depth ? cone_start_range(rec.summary.min_range_m, 0.0) : 0.0, rec, rec.summary.flags,
-               vertices, overflow, degraded);
+               whole_robot_cones ? 0.0 : cone_start_of(rec.summary.min_start_m), rec,
+               rec.summary.flags, vertices, overflow, degraded);
       continue;
     }
     tiled_cones(rec, df, slot, vertices, overflow, degraded);
@@ -771,6 +799,10 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
     if (!rs.ok) degraded = true;
     // The classification also writes the robot mask (1 where the robot is rendered).
     const ImageView<std::uint8_t> mask(width, height, robot_mask);
+    if (depth) {  // before B.a relabels them (robot_min_start())
+      for (std::size_t i = 0; i < pixel_count; ++i)
+        robot_unmeasured[i] = classes[i] == kInvalid ? 1 : 0;
+    }
     const RobotClassifyStats cs =
         depth ? classify_robot_depth(cls, range_view(df),
                                      df->amplitude.size() == pixel_count
@@ -1000,6 +1032,20 @@ const FrameResult& CameraPipeline::complete(ImageView<const std::uint8_t> classe
   if (!m.depth) return m.run(nullptr, nullptr, meta, robot, true, true);
   const DepthFrame view{m.width, m.height, range.pixels, {}, amplitude.pixels};
   return m.run(&view, nullptr, meta, robot, true, true);
+}
+
+const FrameResult& CameraPipeline::complete_virtual(ImageView<const std::uint8_t> empty,
+                                                    ImageView<const float> range,
+                                                    const FrameMeta& meta,
+                                                    const RobotJoints* robot) {
+  struct Whole {
+    bool& flag;
+    explicit Whole(bool& f) : flag(f) { flag = true; }
+    ~Whole() { flag = false; }
+    Whole(const Whole&) = delete;
+    Whole& operator=(const Whole&) = delete;
+  } whole(impl_->whole_robot_cones);
+  return complete(empty, range, meta, robot);
 }
 
 const FrameResult& CameraPipeline::complete(const DepthFrame& frame, const FrameMeta& meta,

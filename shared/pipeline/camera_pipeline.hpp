@@ -214,6 +214,16 @@ class CameraPipeline {
   void forget_thresholds();
   bool has_adopted_thresholds() const;
 
+  // The robot's virtual detection alone (gateway: the virtual part of a level-4 or level-5
+  // camera, whose images it does not see): complete() of an image with nothing in it (empty:
+  // every pixel kBackground; depth: range all 0), except that each robot part's cone is its whole
+  // cone from the camera. A camera's own robot cones start where its measurements say (up to
+  // B.a's tolerance in front of the robot, or at the camera: robot_render.hpp), which the gateway
+  // cannot know: the whole cone holds them. No heap.
+  const FrameResult& complete_virtual(ImageView<const std::uint8_t> empty,
+                                      ImageView<const float> range, const FrameMeta& meta,
+                                      const RobotJoints* robot);
+
   // The occupancy of the last process() / complete() call (see Occupancy).
   const Occupancy& occupancy() const;
   bool background_learned() const;  // finish_learning() has run

@@ -125,7 +125,7 @@ double cone_start_of(double min_pixel_start_m);
 
 // Range at which a cone starts for one margin on every pixel: depth-detected objects max(0,
 // min_range - margin); 0 (the whole cone) when min_range is not finite (no range known) or not
-// measured. The robot's shadow cones (margin 0: from its rendered surface).
+// measured.
 double cone_start_range(float min_range_m, double surface_margin_m);
 
 enum class ConeStatus : std::uint8_t {

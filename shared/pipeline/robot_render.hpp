@@ -54,6 +54,9 @@
 // handles level 5), (b) for depth an object within the tolerance (along the ray) of the grown
 // robot surface, i.e. within inflate + growth + tolerance of the robot, and (c) for colour an
 // object in front of the robot: no range can tell it apart; fusion with the other cameras does.
+// So that (b) and (d) below lie in this camera's shadow cone, the pipeline starts a robot part's
+// cone at its pixels' measured ranges less their margin, and at the camera when one of them was
+// invalid (camera_pipeline.cpp, robot_min_start()), not at the rendered surface.
 // Invalid pixels, why the grown silhouette: the robot's own invalid returns are its mixed
 // pixels at its depth edge (footprint straddling robot and background: within 0.71 px of the
 // outline) and its dark or specular surfaces (inside it). The depth cover (2.12 px) reaches one

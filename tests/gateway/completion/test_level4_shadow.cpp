@@ -130,9 +130,11 @@ void expect_rule(std::size_t camera) {
   EXPECT_EQ(k[1], fusion::PieceKind::kUnknown) << "5 cm in front of the robot's shadow";
   EXPECT_EQ(k[2], fusion::PieceKind::kUnknown) << "5 cm beside it";
   EXPECT_EQ(k[3], fusion::PieceKind::kRobotShadow) << "a small box inside the shadow";
-  // A colour camera's robot cone is the whole cone (no range: in front of the robot cannot be
-  // told from behind it, robot_render.hpp (c)); a depth camera's starts at the robot's surface.
-  EXPECT_EQ(k[4], rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow)
+  // The rendered cone is the whole cone from the camera: a colour camera has no range (in front
+  // of the robot cannot be told from behind it, robot_render.hpp (c)), and a depth camera's own
+  // robot cones start where its measurements say, up to B.a's tolerance in front of the robot or
+  // at the camera (CameraPipeline::complete_virtual()), which the gateway cannot check.
+  EXPECT_EQ(k[4], fusion::PieceKind::kRobotShadow)
       << "a small box 0.3 m from the camera, in line with the robot";
   EXPECT_EQ(k[5], fusion::PieceKind::kUnseen) << "unseen stays unseen";
   EXPECT_EQ(k[6], fusion::PieceKind::kUnknown) << "a small box 1 m beside the robot";

@@ -5,7 +5,9 @@
 // simulator's noise-free range is the oracle for "in front").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -136,6 +138,86 @@ TEST(RobotFringe, PersonInFrontOfTheRobotStaysDetectedOnTheDemo) {
   std::printf("person pixels in front of the robot: %ld, suppressed %ld\n", in_front, suppressed);
   EXPECT_GT(in_front, 1000);
   EXPECT_EQ(suppressed, 0);
+}
+
+// B.a calls a depth pixel robot when its range is within the noise tolerance (max(3 cm, 5 sigma))
+// in front of the rendered robot: for a grey ball 3 m away that is 10-20 cm. The robot's shadow
+// must then hold the ball: otherwise this camera has it in no piece at all, and the fusion's
+// intersection drops it. A 6 cm ball on the ray of the robot's nearest pixel (the demo cell, the
+// robot standing at its first pose, no other object), 10, 15 and 25 cm in front of the rendered
+// surface; the simulator's noise-free range gives the ball's true surface points. While the
+// shadow started at the rendered robot surface, 82 and 74 of them (pmd1, 10 and 15 cm) and 34 and
+// 33 (pmd2, 15 and 25 cm) were in no piece.
+TEST(RobotFringe, AnObjectJustInFrontOfTheRobotLiesInTheShadow) {
+  sim::Scenario base = sim::load_scenario(demo_scenario());
+  base.objects.clear();
+  base.robot.trajectory.resize(1);
+  long robot_pixels = 0, outside = 0, cases = 0;
+  for (std::size_t index = 0; index < base.cameras.size(); ++index) {
+    if (base.cameras[index].type != cam::SensorType::kPmd) continue;
+    for (const double gap : {0.10, 0.15, 0.25}) {
+      const sim::World empty_world(base);
+      const cam::CameraModel& model = empty_world.cameras()[index];
+      const RobotRenderer grown(model, recommended_cover_px(model.type, MorphologyOptions{}));
+      const int w = model.intrinsics.width, h = model.intrinsics.height;
+      std::vector<float> rr(static_cast<std::size_t>(w) * h);
+      ASSERT_TRUE(grown.render(empty_world.robot_geometry(), 0.0f, {w, h, rr}).ok);
+      const std::size_t nearest =
+          static_cast<std::size_t>(std::min_element(rr.begin(), rr.end()) - rr.begin());
+      ASSERT_TRUE(std::isfinite(rr[nearest]));
+      constexpr double kRadius = 0.03;
+      sim::Scenario sc = base;
+      sim::ObjectSpec ball;
+      ball.id = "ball";
+      ball.shape = sim::ObjectShape::kSphere;
+      ball.radius = kRadius;
+      ball.path.push_back(
+          {0.0, model.focal_point() + grown.rays()[nearest] * (rr[nearest] - gap + kRadius)});
+      sc.objects.push_back(ball);
+      sim::World world(sc);
+      SimCamera cam(world, index);
+      cam.enable_ideal(world);
+      PipelineSettings settings;
+      settings.level = 5;
+      CameraPipeline pipe(model, world.robot_model(), sc.monitored_volume, PipelineCapacity{},
+                          settings);
+      const sim::Scene empty;
+      for (int k = 0; !pipe.learning_done(); ++k) {
+        cam.render(empty, sc.seed, kTrainingFrameBase + static_cast<std::uint64_t>(k), 0.0);
+        pipe.learn(cam.depth_frame());
+      }
+      pipe.finish_learning();
+      long case_robot = 0, case_outside = 0;
+      for (int k = 0; k < 10; ++k) {
+        RobotJoints j;
+        const FrameResult& r = render_and_process(world, cam, pipe, sc.seed, k, j);
+        ASSERT_TRUE(r.ok);
+        const Occupancy& occ = pipe.occupancy();
+        ASSERT_TRUE(occ.ok);
+        const auto truth = cam.truth();
+        const auto ideal = cam.ideal_range();
+        for (std::size_t i = 0; i < rr.size(); ++i) {
+          if (truth[i] < sim::kTruthFirstObject || r.classes.pixels[i] != kRobot) continue;
+          ++case_robot;
+          const geo::Vec3 p = model.focal_point() + grown.rays()[i] * static_cast<double>(ideal[i]);
+          bool in = false;
+          for (const geo::Polytope* piece : occ.hulls)
+            in = in || piece->contains(p, 1e-6);
+          case_outside += in ? 0 : 1;
+        }
+      }
+      std::printf(
+          "%s, ball %.2f m in front of the robot: %ld ball pixels called robot, %ld of "
+          "their surface points in no piece\n",
+          sc.cameras[index].id.c_str(), gap, case_robot, case_outside);
+      robot_pixels += case_robot;
+      outside += case_outside;
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 6);
+  EXPECT_GT(robot_pixels, 300);  // the tolerance does call the ball robot: the test can fail
+  EXPECT_EQ(outside, 0);
 }
 
 }  // namespace
