@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -148,6 +149,18 @@ TEST(RobotFringe, PersonInFrontOfTheRobotStaysDetectedOnTheDemo) {
 // surface; the simulator's noise-free range gives the ball's true surface points. While the
 // shadow started at the rendered robot surface, 82 and 74 of them (pmd1, 10 and 15 cm) and 34 and
 // 33 (pmd2, 15 and 25 cm) were in no piece.
+// Release: three distances, 10 frames each; elsewhere (the simulator is 10-30x slower in Debug
+// and under qemu) the middle one, 3 frames.
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__) && !defined(__aarch64__)
+constexpr double kGaps[] = {0.10, 0.15, 0.25};
+constexpr int kBallFrames = 10;
+constexpr long kMinBallRobotPixels = 300;
+#else
+constexpr double kGaps[] = {0.15};
+constexpr int kBallFrames = 3;
+constexpr long kMinBallRobotPixels = 40;
+#endif
+
 TEST(RobotFringe, AnObjectJustInFrontOfTheRobotLiesInTheShadow) {
   sim::Scenario base = sim::load_scenario(demo_scenario());
   base.objects.clear();
@@ -155,7 +168,7 @@ TEST(RobotFringe, AnObjectJustInFrontOfTheRobotLiesInTheShadow) {
   long robot_pixels = 0, outside = 0, cases = 0;
   for (std::size_t index = 0; index < base.cameras.size(); ++index) {
     if (base.cameras[index].type != cam::SensorType::kPmd) continue;
-    for (const double gap : {0.10, 0.15, 0.25}) {
+    for (const double gap : kGaps) {
       const sim::World empty_world(base);
       const cam::CameraModel& model = empty_world.cameras()[index];
       const RobotRenderer grown(model, recommended_cover_px(model.type, MorphologyOptions{}));
@@ -188,7 +201,7 @@ TEST(RobotFringe, AnObjectJustInFrontOfTheRobotLiesInTheShadow) {
       }
       pipe.finish_learning();
       long case_robot = 0, case_outside = 0;
-      for (int k = 0; k < 10; ++k) {
+      for (int k = 0; k < kBallFrames; ++k) {
         RobotJoints j;
         const FrameResult& r = render_and_process(world, cam, pipe, sc.seed, k, j);
         ASSERT_TRUE(r.ok);
@@ -215,8 +228,9 @@ TEST(RobotFringe, AnObjectJustInFrontOfTheRobotLiesInTheShadow) {
       ++cases;
     }
   }
-  EXPECT_EQ(cases, 6);
-  EXPECT_GT(robot_pixels, 300);  // the tolerance does call the ball robot: the test can fail
+  EXPECT_EQ(cases, 2 * static_cast<long>(std::size(kGaps)));
+  // The tolerance does call the ball robot: the test can fail.
+  EXPECT_GT(robot_pixels, kMinBallRobotPixels);
   EXPECT_EQ(outside, 0);
 }
 
