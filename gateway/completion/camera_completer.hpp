@@ -40,15 +40,22 @@
 // camera at level 1 also for a clamped illumination gain, which the wire cannot tell apart: such
 // a frame is completed with every ray unseen (conservative, and visible: degraded is set).
 //
-// Level 4 robot rule: a hull is kRobotShadow when every one of its vertices lies inside one
-// rendered robot shadow cone grown by shadow_tolerance_m (plane offsets); vertices span the hull
-// (convex), so the hull lies in that cone grown by the tolerance. The tolerance absorbs the
-// float rounding of the wire (some 1e-6 m at workcell scale) where a camera's robot piece and
-// the gateway's rendered cone share a plane; it amounts to growing the robot by it (1 mm
-// default, far below the renderer's cover growth). Anything else is kUnknown (conservative); a
-// robot-kind hull from a camera is re-examined the same way, an unseen-kind hull stays kUnseen.
-// A colour camera's shadow cones are whole cones (no range): a hull in front of the robot along
-// its silhouette counts as its shadow, as at the camera's level 5 (robot_render.hpp (c)).
+// Level 4 robot rule: the gateway renders the robot's shadow cones itself, as whole cones from
+// the camera (CameraPipeline::complete_virtual(): a depth camera's own robot cones start where its
+// measurements say, which the gateway cannot know). A robot-kind hull of the camera is
+// kRobotShadow when every one of its vertices lies inside one such cone grown by
+// shadow_tolerance_m (plane offsets); vertices span the hull (convex), so the hull lies in that
+// cone grown by the tolerance. The tolerance absorbs the float rounding of the wire (some 1e-6 m
+// at workcell scale) where a camera's robot piece and the gateway's rendered cone share a plane;
+// it amounts to growing the robot by it (1 mm default, far below the renderer's cover growth). A
+// detected hull is the camera's unknown object when the camera ran B.a (its frame names a robot
+// state): kUnknown. Without a robot state the robot is among the camera's detected hulls: such a
+// hull is kRobotShadow when it lies inside a cone and (depth) no vertex is nearer to the camera
+// than the part's rendered surface less 8 cm (B.a's smallest tolerance plus the cone margin's
+// floor: what B.a would call robot at the least). Anything else is kUnknown (conservative); an
+// unseen-kind hull stays kUnseen. A colour camera's cones are whole cones at the camera too (no
+// range): a hull in front of the robot along its silhouette counts as its shadow, as at the
+// camera's level 5 (robot_render.hpp (c)).
 // The robot's rendered shadow cones are in the occupancy as kRobotShadow pieces at every level,
 // then the outside pieces, then the hulls of the payload (levels 4) in payload order.
 //
@@ -277,6 +284,7 @@ class CameraCompleter {
   std::vector<std::unique_ptr<geo::SpanPolytope>> hull_pool_;
   geo::FixedPolytope<8, 6> whole_volume_;
   std::vector<fusion::Piece> pieces_;
+  std::vector<float> virtual_surface_;  // per piece of the virtual part: robot_surface_m
 
   fusion::CameraOccupancy occupancy_;
   CompletionError error_ = CompletionError::kOk;

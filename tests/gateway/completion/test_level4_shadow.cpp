@@ -1,10 +1,17 @@
 // Level 4 at the gateway: B.a runs here too (the camera runs it only to keep the robot's pixels
 // out of the objects' hulls: test_level4_robot_parts.cpp), and a hull counts as the robot's
-// shadow only when it lies inside a shadow cone the gateway rendered.
+// shadow only when it lies inside a shadow cone the gateway rendered (camera_completer.hpp,
+// level 4 robot rule).
 //  - Hand-made level-4 payloads around a rendered shadow cone (from the level-5 virtual part at
-//    the same robot state): the cone itself is robot shadow; the same hull moved 5 cm toward the
-//    camera or sideways, or a box outside the cone, is unknown; an unseen-kind hull stays unseen;
-//    without a robot state everything detected is unknown.
+//    the same robot state), from a camera that ran no B.a (its frame names no robot state): a box
+//    inside the cone is robot shadow, the cone itself too (depth: not, it reaches the camera); the
+//    same hull moved sideways or toward the camera (its corners at the camera then pass behind it),
+//    or a box outside the cone, is unknown; a depth camera's detected box between it and the robot
+//    is unknown (a colour camera's: robot shadow, it has no range); an unseen-kind hull stays
+//    unseen; without a robot state at the gateway everything detected is unknown.
+//  - The same from a camera that ran B.a: its robot-kind hulls inside a cone are robot shadow,
+//    its detected hulls are unknown wherever they lie (a hand in front of the arm, which B.a left
+//    as foreground, must not become shadow because it lies within the arm's outline).
 //  - On the demo: hulls on the robot do become robot shadow (not vacuous), and every level-4
 //    piece the gateway calls robot shadow lies inside a cone of the level-5 virtual part computed
 //    independently at the same state (within the documented tolerance).
@@ -57,11 +64,15 @@ struct HandObject {
   std::vector<Vec3> vertices;
 };
 
+// Who made the payload: a camera without a robot state (no B.a) or one that ran B.a.
+enum class CameraRan : std::uint8_t { kNoRobotState, kBa };
+
 // Completes a level-4 payload of these objects; returns the kinds of the pieces after the
 // virtual part (the payload's hulls, in order).
 std::vector<fusion::PieceKind> complete_level4(Rig& rig, const std::vector<HandObject>& objs,
                                                const pipeline::RobotJoints* robot,
-                                               std::size_t virtual_pieces) {
+                                               std::size_t virtual_pieces,
+                                               CameraRan ran = CameraRan::kNoRobotState) {
   std::vector<wire::ObjectEntry> entries;
   std::vector<wire::Point3f> points;
   for (const HandObject& o : objs) {
@@ -72,6 +83,7 @@ std::vector<fusion::PieceKind> complete_level4(Rig& rig, const std::vector<HandO
   }
   wire::FrameInfo f;
   f.camera = kind_of(rig);
+  if (ran == CameraRan::kBa) f.robot_state_sequence = rig.joints.sequence;
   if (rig.cam.depth()) f.thresholds = rig.pipe->thresholds_generation();
   std::vector<std::byte> out(wire::object_points_size(entries.size(), points.size()));
   const auto enc = wire::encode_hull_vertices(f, entries, points, out);
@@ -126,18 +138,42 @@ void expect_rule(std::size_t camera) {
   };
   const std::vector<fusion::PieceKind> k = complete_level4(rig, objs, &rig.joints, virtual_pieces);
   ASSERT_EQ(k.size(), objs.size());
-  EXPECT_EQ(k[0], fusion::PieceKind::kRobotShadow) << "the rendered cone itself";
-  EXPECT_EQ(k[1], fusion::PieceKind::kUnknown) << "5 cm in front of the robot's shadow";
+  // The rendered cone reaches the camera: as a depth camera's detected hull it starts nearer
+  // than the robot's surface less 8 cm, so not the robot's.
+  EXPECT_EQ(k[0], rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow)
+      << "the rendered cone itself";
   EXPECT_EQ(k[2], fusion::PieceKind::kUnknown) << "5 cm beside it";
   EXPECT_EQ(k[3], fusion::PieceKind::kRobotShadow) << "a small box inside the shadow";
-  // The rendered cone is the whole cone from the camera: a colour camera has no range (in front
-  // of the robot cannot be told from behind it, robot_render.hpp (c)), and a depth camera's own
-  // robot cones start where its measurements say, up to B.a's tolerance in front of the robot or
-  // at the camera (CameraPipeline::complete_virtual()), which the gateway cannot check.
-  EXPECT_EQ(k[4], fusion::PieceKind::kRobotShadow)
+  // A colour camera's cone is the whole cone (no range: in front of the robot cannot be told from
+  // behind it, robot_render.hpp (c)); a depth camera's detected hull may be the robot's only from
+  // 8 cm in front of the rendered surface on.
+  // Moved 5 cm toward the camera, the cone's corners at the camera pass behind it: outside.
+  EXPECT_EQ(k[1], fusion::PieceKind::kUnknown) << "moved toward the camera";
+  EXPECT_EQ(k[4], rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow)
       << "a small box 0.3 m from the camera, in line with the robot";
   EXPECT_EQ(k[5], fusion::PieceKind::kUnseen) << "unseen stays unseen";
   EXPECT_EQ(k[6], fusion::PieceKind::kUnknown) << "a small box 1 m beside the robot";
+  // A camera that ran B.a: its robot parts inside a cone are the robot's shadow, wherever along
+  // the ray (its cones start where its measurements say); its detected objects are unknown.
+  std::vector<HandObject> claims = objs;
+  for (HandObject& o : claims) {
+    if (o.kind == wire::ObjectKind::kDetected) o.kind = wire::ObjectKind::kRobot;
+  }
+  const std::vector<fusion::PieceKind> kr =
+      complete_level4(rig, claims, &rig.joints, virtual_pieces, CameraRan::kBa);
+  ASSERT_EQ(kr.size(), objs.size());
+  EXPECT_EQ(kr[0], fusion::PieceKind::kRobotShadow) << "robot part: the cone itself";
+  EXPECT_EQ(kr[1], fusion::PieceKind::kUnknown) << "robot part: moved behind the camera";
+  EXPECT_EQ(kr[2], fusion::PieceKind::kUnknown) << "robot part: 5 cm beside the cone";
+  EXPECT_EQ(kr[3], fusion::PieceKind::kRobotShadow) << "robot part: a box inside";
+  EXPECT_EQ(kr[4], fusion::PieceKind::kRobotShadow) << "robot part: between camera and robot";
+  EXPECT_EQ(kr[6], fusion::PieceKind::kUnknown) << "robot part: 1 m beside the robot";
+  const std::vector<fusion::PieceKind> kd =
+      complete_level4(rig, objs, &rig.joints, virtual_pieces, CameraRan::kBa);
+  ASSERT_EQ(kd.size(), objs.size());
+  for (std::size_t i = 0; i < kd.size(); ++i)
+    EXPECT_EQ(kd[i], i == 5 ? fusion::PieceKind::kUnseen : fusion::PieceKind::kUnknown)
+        << "detected by a camera that ran B.a, object " << i;
   // Without a robot state: no shadow, nothing detected is the robot's (only outside pieces).
   std::size_t outside = 0;
   {
