@@ -192,7 +192,7 @@ CycleOutcome CameraCycle::run_once() {
   const hal::CaptureResult cap = source_.dequeue(config_.dequeue_timeout_ns);
   const std::uint64_t start = steady_ns();
   stats_.record(static_cast<std::size_t>(CycleStage::kCaptureWait), start - wait0);
-  control_.poll(link_, clock_.now_ns());
+  control_.poll(link_, clock_);
   apply_configuration();
   if (cap.status == hal::CaptureStatus::kTimeout) {
     ++counters_.timeouts;

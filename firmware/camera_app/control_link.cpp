@@ -40,16 +40,17 @@ const wire::LinkStats& ControlLink::wire_stats() const {
   return endpoint_->stats();
 }
 
-void ControlLink::poll(hal::DatagramLink& link, std::uint64_t local_now_ns) {
+void ControlLink::poll(hal::DatagramLink& link, const hal::Clock& clock) {
   const std::span<std::byte> buffer(datagram_.get(), max_datagram_);
   // Bounded: at most this many datagrams per cycle, so a flood cannot stall the pipeline.
   for (int i = 0; i < 256; ++i) {
     const hal::LinkResult r = link.receive(buffer);
     if (r.status == hal::LinkStatus::kWouldBlock || r.status == hal::LinkStatus::kRefused) break;
-    if (r.status != hal::LinkStatus::kOk) continue;  // counted by the link
+    if (r.status != hal::LinkStatus::kOk) continue;     // counted by the link
+    const std::uint64_t local_now_ns = clock.now_ns();  // after it arrived (see the header)
     handle(endpoint_->receive(buffer.first(r.size), to_system_time(local_now_ns)), local_now_ns);
   }
-  endpoint_->poll(to_system_time(local_now_ns));
+  endpoint_->poll(to_system_time(clock.now_ns()));
 }
 
 void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {

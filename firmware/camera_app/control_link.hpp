@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "hal/api/clock.hpp"
 #include "hal/api/datagram_link.hpp"
 #include "shared/pipeline/camera_pipeline.hpp"
 #include "shared/wire/payload_control.hpp"
@@ -29,9 +30,11 @@ class ControlLink {
   ControlLink(std::uint16_t own_id, std::uint16_t gateway_id, std::size_t max_datagram, int dof);
   ~ControlLink();
 
-  // Reads every waiting datagram from link (non-blocking) and handles it. local_now_ns: the
-  // camera's clock.
-  void poll(hal::DatagramLink& link, std::uint64_t local_now_ns);
+  // Reads every waiting datagram from link (non-blocking) and handles it. clock: the camera's,
+  // read after each datagram is received (a time reference's bound must be taken after it
+  // arrived: one reading before the drain would date a reference that arrives during it too
+  // early, a bound above the true offset).
+  void poll(hal::DatagramLink& link, const hal::Clock& clock);
 
   // The newest robot state accepted (sequence kNoRobotState before the first).
   const pipeline::RobotJoints& robot() const { return robot_; }

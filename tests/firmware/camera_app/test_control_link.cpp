@@ -5,6 +5,7 @@
 #include "fake_link.hpp"
 #include "firmware/camera_app/control_link.hpp"
 #include "firmware_test_util.hpp"
+#include "hal/posix/manual_clock.hpp"
 
 namespace vigil::firmware {
 namespace {
@@ -46,7 +47,7 @@ TEST(ControlLink, TakesRobotStateConfigurationAndTime) {
                                   return wire::encode_time_reference({2'000'000, 1, 100}, out);
                                 }));
   EXPECT_FALSE(control.synchronised());
-  control.poll(link, 500'000);
+  control.poll(link, posix::ManualClock(500'000));
   ASSERT_TRUE(control.has_robot());
   EXPECT_EQ(control.robot().sequence, 11u);
   EXPECT_EQ(control.robot().measured_ns, 5000u);
@@ -76,7 +77,7 @@ TEST(ControlLink, RejectsMasqueradeCorruptionRepetitionAndWrongJointCount) {
   queue(link, good);
   queue(link, good);                        // repetition
   queue(link, robot_state(gw, 2, 0.7, 5));  // 5 joints for a 6-joint robot
-  control.poll(link, 1000);
+  control.poll(link, posix::ManualClock(1000));
   ASSERT_TRUE(control.has_robot());
   EXPECT_DOUBLE_EQ(control.robot().q[0], 0.5);
   EXPECT_EQ(control.robot().sequence, 1u);
@@ -104,7 +105,7 @@ TEST(ControlLink, TimeOffsetIsTheTightestLowerBound) {
                                   [&](std::span<std::byte> out) {
                                     return wire::encode_time_reference({ref, base, 0}, out);
                                   }));
-    control.poll(link, read_local);
+    control.poll(link, posix::ManualClock(read_local));
   };
   auto error_at = [&](std::uint64_t local) {  // estimate - truth (<= 0: a frame looks older)
     return static_cast<std::int64_t>(control.to_system_time(local)) -
@@ -133,6 +134,46 @@ TEST(ControlLink, TimeOffsetIsTheTightestLowerBound) {
   EXPECT_EQ(control.counters().time_references, 4u);
 }
 
+// A link whose every receive takes 10 ms of the camera's clock (a busy board, a preemption).
+class SlowLink : public FakeLink {
+ public:
+  explicit SlowLink(posix::ManualClock& clock) : clock_(clock) {}
+  hal::LinkResult receive(std::span<std::byte> buffer) override {
+    clock_.advance(10'000'000);
+    return FakeLink::receive(buffer);
+  }
+
+ private:
+  posix::ManualClock& clock_;
+};
+
+// Two references in one drain, the second sealed while the first was being read: each is dated
+// when it was read, so neither bound exceeds the true offset. Dated by one reading before the
+// drain, the second's bound would lie 10 ms above it, and the camera keeps the largest.
+TEST(ControlLink, EachReferenceIsDatedWhenItWasRead) {
+  constexpr std::uint64_t kTrue = 1'000'000'000;
+  posix::ManualClock clock(5'000'000'000);
+  SlowLink link(clock);
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  wire::Sender gw(kGateway, 77);
+  for (const std::uint64_t sealed_local : {5'000'000'000ull, 5'010'000'000ull}) {
+    const std::uint64_t ref = sealed_local + kTrue;
+    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, ref,
+                                  [&](std::span<std::byte> out) {
+                                    return wire::encode_time_reference({ref, 1, 0}, out);
+                                  }));
+  }
+  control.poll(link, clock);
+  ASSERT_EQ(control.counters().time_references, 2u);
+  const std::uint64_t now = clock.now_ns();
+  EXPECT_LE(control.to_system_time(now), now + kTrue);
+  // Both were read 10 ms after they were sealed (less the drift allowance since: 2 us).
+  const std::int64_t error = static_cast<std::int64_t>(control.to_system_time(now)) -
+                             static_cast<std::int64_t>(now + kTrue);
+  EXPECT_LE(error, -10'000'000);
+  EXPECT_GE(error, -10'010'000);
+}
+
 TEST(ControlLink, GarbageNeverCrashes) {
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
@@ -146,7 +187,7 @@ TEST(ControlLink, GarbageNeverCrashes) {
     link.inbox.push_back(d);
   }
   for (int i = 0; i < 3; ++i)
-    control.poll(link, 1000);
+    control.poll(link, posix::ManualClock(1000));
   EXPECT_FALSE(control.has_robot());
   EXPECT_EQ(control.wire_stats().datagrams, 500u);
   EXPECT_EQ(control.wire_faults(), 500u);
