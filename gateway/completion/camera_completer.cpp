@@ -19,13 +19,6 @@ namespace vigil::completion {
 
 namespace {
 
-// Level 4 robot rule, a depth camera's detected hull without its own B.a: how far in front of
-// the rendered robot surface it may start and still be the robot's: B.a's smallest tolerance
-// (RobotClassifyParams::min_tolerance_m, 3 cm) plus the floor of a detected cone's margin
-// (PipelineSettings::surface_margin_m, 5 cm), i.e. what B.a at the camera would call robot at the
-// least.
-constexpr double kDetectedAsRobotM = 0.03 + 0.05;
-
 using pipeline::kBackground;
 using pipeline::kForeground;
 using pipeline::kInvalid;
@@ -185,7 +178,6 @@ CameraCompleter::CameraCompleter(std::uint16_t camera_id, const cam::CameraModel
   pieces_.resize(pipeline_hull_capacity(capacity_.pipeline, width_, height_) +
                  capacity_.max_objects + pipeline::kMaxUnseenPieces + 1 +
                  static_cast<std::size_t>(pipeline::BlindLayerParams{}.max_pieces));
-  virtual_surface_.assign(pieces_.size(), 0.0f);
 }
 
 CameraCompleter::~CameraCompleter() = default;
@@ -402,7 +394,6 @@ bool CameraCompleter::virtual_part(std::uint64_t capture_ns, const pipeline::Rob
   if (!r.ok || !occ.ok) return false;
   for (std::size_t i = 0; i < occ.hulls.size(); ++i) {
     if (!push(n, occ.hulls[i], piece_kind(occ.kinds[i]))) return false;
-    virtual_surface_[n - 1] = i < occ.robot_surface_m.size() ? occ.robot_surface_m[i] : 0.0f;
   }
   occupancy_.robot_sequence = occ.info.robot_state_sequence;
   return true;
@@ -733,7 +724,6 @@ const fusion::CameraOccupancy& CameraCompleter::complete_hulls(std::span<const s
   bool degraded =
       (frame_.flags & (wire::frame_flag::kDegraded | wire::frame_flag::kCapacityOverflow)) != 0;
   const double tol = settings_.shadow_tolerance_m;
-  const geo::Vec3 focal = camera_.focal_point();
   std::size_t first = 0;
   for (std::size_t k = 0; k < info.object_count; ++k) {
     const wire::ObjectEntry& entry = objects_[k];
@@ -754,22 +744,18 @@ const fusion::CameraOccupancy& CameraCompleter::complete_hulls(std::span<const s
     }
     fusion::PieceKind kind = fusion::PieceKind::kUnseen;
     // Which camera hulls may be the robot's (file comment, level 4 robot rule): its robot parts;
-    // its detected objects only when it ran no B.a (no robot state), and then only behind what
-    // B.a would call robot at the least.
-    const bool robot_claim = entry.kind == wire::ObjectKind::kRobot;
-    const bool may_be_robot = robot_claim || frame_.robot_state_sequence == wire::kNoRobotState;
+    // a colour camera's detected objects when it ran no B.a (no robot state).
+    const bool may_be_robot = entry.kind == wire::ObjectKind::kRobot ||
+                              (!depth_ && frame_.robot_state_sequence == wire::kNoRobotState);
     if (entry.kind != wire::ObjectKind::kUnseen) {
       kind = fusion::PieceKind::kUnknown;
       for (std::size_t s = 0;
            s < virtual_end && may_be_robot && kind == fusion::PieceKind::kUnknown; ++s) {
         if (pieces_[s].kind != fusion::PieceKind::kRobotShadow) continue;
         const geo::Polytope& cone = *pieces_[s].hull;
-        const double nearest = depth_ && !robot_claim
-                                   ? static_cast<double>(virtual_surface_[s]) - kDetectedAsRobotM
-                                   : 0.0;
         bool inside = true;
         for (const geo::Vec3& v : hull.vertices()) {
-          if (!cone.contains(v, tol) || (v - focal).norm() < nearest - tol) {
+          if (!cone.contains(v, tol)) {
             inside = false;
             break;
           }

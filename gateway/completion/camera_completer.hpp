@@ -49,13 +49,13 @@
 // at workcell scale) where a camera's robot piece and the gateway's rendered cone share a plane;
 // it amounts to growing the robot by it (1 mm default, far below the renderer's cover growth). A
 // detected hull is the camera's unknown object when the camera ran B.a (its frame names a robot
-// state): kUnknown. Without a robot state the robot is among the camera's detected hulls: such a
-// hull is kRobotShadow when it lies inside a cone and (depth) no vertex is nearer to the camera
-// than the part's rendered surface less 8 cm (B.a's smallest tolerance plus the cone margin's
-// floor: what B.a would call robot at the least). Anything else is kUnknown (conservative); an
-// unseen-kind hull stays kUnseen. A colour camera's cones are whole cones at the camera too (no
-// range): a hull in front of the robot along its silhouette counts as its shadow, as at the
-// camera's level 5 (robot_render.hpp (c)).
+// state): kUnknown. Without a robot state the robot is among the camera's detected hulls. A
+// colour camera's is kRobotShadow when it lies inside a cone (no range: a hull in front of the
+// robot along its silhouette counts as its shadow, as at the camera's level 5, robot_render.hpp
+// (c)). A depth camera's stays kUnknown: from a whole cone the gateway cannot tell the robot from
+// a hand in front of it (a robot part's nearest surface bounds nothing for the rest of it: a link
+// may reach a metre away), and a camera without a robot state is a degraded input anyway. An
+// unseen-kind hull stays kUnseen.
 // The robot's rendered shadow cones are in the occupancy as kRobotShadow pieces at every level,
 // then the outside pieces, then the hulls of the payload (levels 4) in payload order.
 //
@@ -284,7 +284,6 @@ class CameraCompleter {
   std::vector<std::unique_ptr<geo::SpanPolytope>> hull_pool_;
   geo::FixedPolytope<8, 6> whole_volume_;
   std::vector<fusion::Piece> pieces_;
-  std::vector<float> virtual_surface_;  // per piece of the virtual part: robot_surface_m
 
   fusion::CameraOccupancy occupancy_;
   CompletionError error_ = CompletionError::kOk;

@@ -133,7 +133,6 @@ struct CameraPipeline::Impl {
     const std::size_t max_static =
         kMaxOutsidePieces + static_cast<std::size_t>(depth ? BlindLayerParams{}.max_pieces : 0);
     hull_ptrs.assign(max_cones + max_static, nullptr);
-    robot_surface.assign(max_cones, 0.0f);
     kinds.assign(max_cones + max_static, wire::ObjectKind::kDetected);
     if (depth) {
       depth_learner.emplace(width, height, DepthLearnParams{});
@@ -186,7 +185,6 @@ struct CameraPipeline::Impl {
                     surface_margin());
       if (kind == wire::ObjectKind::kRobot) {
         rec.summary.min_start_m = robot_min_start(c, df);
-        rec.summary.min_range_m = robot_min_range(c);
         // Only the silhouette is used: a short pixel list is no loss here.
         rec.summary.flags = (c.overflow || c.silhouette_is_box) ? wire::object_flag::kMerged : 0;
       }
@@ -206,16 +204,6 @@ struct CameraPipeline::Impl {
   // PMDs about 100 of the robot's 5,000 pixels are such (mixed edge pixels), in most parts: the
   // shadows then reach back to the camera, which costs the fusion 5 % (test_fusion_sim.cpp);
   // separate cones for them cost four times as much. Colour: the whole cone.
-  // Nearest rendered robot range over a robot part's pixels (Occupancy::robot_surface_m).
-  float robot_min_range(const Component& c) const {
-    float m = std::numeric_limits<float>::infinity();
-    for (const Run& run : c.runs) {
-      const float* row = robot_range.data() + static_cast<std::size_t>(run.y) * width;
-      for (int x = run.x0; x <= run.x1; ++x)
-        m = std::min(m, row[x]);
-    }
-    return m;
-  }
   double robot_min_start(const Component& c, const DepthFrame* df) const {
     if (!depth || df == nullptr) return 0.0;
     const float* amplitude = amplitude_view(df).pixels.data();
@@ -333,7 +321,6 @@ struct CameraPipeline::Impl {
   std::vector<std::unique_ptr<geo::SpanPolytope>> hulls;
   std::vector<const geo::Polytope*> hull_ptrs;
   std::vector<wire::ObjectKind> kinds;
-  std::vector<float> robot_surface;  // per cone slot (Occupancy::robot_surface_m)
   // A.d tiling (build_hulls): tile size, counts, and the scratch of one band of tile rows.
   int tile = 16;
   int tiles_x = 1;
@@ -441,7 +428,6 @@ bool CameraPipeline::Impl::add_cone(std::size_t& slot, std::span<const geo::Pixe
   if (!cr.ok()) degraded = true;
   hull_ptrs[slot] = &hull;
   kinds[slot] = rec.kind;
-  robot_surface[slot] = rec.kind == wire::ObjectKind::kRobot ? rec.summary.min_range_m : 0.0f;
   wire::ObjectEntry& e = entries[slot];
   e.kind = rec.kind;
   e.flags = flags;
@@ -772,8 +758,6 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
       occupancy.hulls = std::span<const geo::Polytope* const>(hull_ptrs.data(), occupancy_n);
       occupancy.kinds = std::span<const wire::ObjectKind>(kinds.data(), occupancy_n);
       occupancy.outside_first = hull_count;
-      occupancy.robot_surface_m =
-          std::span<const float>(robot_surface.data(), std::min(hull_count, robot_surface.size()));
     }
     return r;
   };

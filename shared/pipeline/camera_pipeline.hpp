@@ -124,9 +124,6 @@ struct Occupancy {
   std::span<const geo::Polytope* const> hulls;
   std::span<const wire::ObjectKind> kinds;  // same length and order as hulls
   std::size_t outside_first = 0;            // hulls[outside_first..]: the static unseen pieces
-  // One per hull before outside_first: a robot part's nearest rendered robot range (m, from the
-  // focal point; where its cone would start from the rendered surface alone), 0 for the others.
-  std::span<const float> robot_surface_m;
 };
 
 struct PipelineCounters {

@@ -3,11 +3,11 @@
 // shadow only when it lies inside a shadow cone the gateway rendered (camera_completer.hpp,
 // level 4 robot rule).
 //  - Hand-made level-4 payloads around a rendered shadow cone (from the level-5 virtual part at
-//    the same robot state), from a camera that ran no B.a (its frame names no robot state): a box
-//    inside the cone is robot shadow, the cone itself too (depth: not, it reaches the camera); the
-//    same hull moved sideways or toward the camera (its corners at the camera then pass behind it),
-//    or a box outside the cone, is unknown; a depth camera's detected box between it and the robot
-//    is unknown (a colour camera's: robot shadow, it has no range); an unseen-kind hull stays
+//    the same robot state), from a camera that ran no B.a (its frame names no robot state): for a
+//    colour camera the cone itself, a box inside it and a box between it and the camera are robot
+//    shadow (no range), for a depth camera unknown (the gateway cannot tell the robot from a hand
+//    in front of it); the same hull moved sideways or toward the camera (its corners at the
+//    camera then pass behind it), or a box outside the cone, is unknown; an unseen-kind hull stays
 //    unseen; without a robot state at the gateway everything detected is unknown.
 //  - The same from a camera that ran B.a: its robot-kind hulls inside a cone are robot shadow,
 //    its detected hulls are unknown wherever they lie (a hand in front of the arm, which B.a left
@@ -138,19 +138,17 @@ void expect_rule(std::size_t camera) {
   };
   const std::vector<fusion::PieceKind> k = complete_level4(rig, objs, &rig.joints, virtual_pieces);
   ASSERT_EQ(k.size(), objs.size());
-  // The rendered cone reaches the camera: as a depth camera's detected hull it starts nearer
-  // than the robot's surface less 8 cm, so not the robot's.
-  EXPECT_EQ(k[0], rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow)
-      << "the rendered cone itself";
-  EXPECT_EQ(k[2], fusion::PieceKind::kUnknown) << "5 cm beside it";
-  EXPECT_EQ(k[3], fusion::PieceKind::kRobotShadow) << "a small box inside the shadow";
-  // A colour camera's cone is the whole cone (no range: in front of the robot cannot be told from
-  // behind it, robot_render.hpp (c)); a depth camera's detected hull may be the robot's only from
-  // 8 cm in front of the rendered surface on.
+  // A colour camera's detected hulls inside a cone are its robot's shadow (no range: in front of
+  // the robot cannot be told from behind it, robot_render.hpp (c)); a depth camera's stay unknown
+  // (from a whole cone the gateway cannot tell the robot from a hand in front of it).
+  const fusion::PieceKind colour_shadow =
+      rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow;
+  EXPECT_EQ(k[0], colour_shadow) << "the rendered cone itself";
+  EXPECT_EQ(k[3], colour_shadow) << "a small box inside the shadow";
+  EXPECT_EQ(k[4], colour_shadow) << "a small box 0.3 m from the camera, in line with the robot";
   // Moved 5 cm toward the camera, the cone's corners at the camera pass behind it: outside.
   EXPECT_EQ(k[1], fusion::PieceKind::kUnknown) << "moved toward the camera";
-  EXPECT_EQ(k[4], rig.cam.depth() ? fusion::PieceKind::kUnknown : fusion::PieceKind::kRobotShadow)
-      << "a small box 0.3 m from the camera, in line with the robot";
+  EXPECT_EQ(k[2], fusion::PieceKind::kUnknown) << "5 cm beside it";
   EXPECT_EQ(k[5], fusion::PieceKind::kUnseen) << "unseen stays unseen";
   EXPECT_EQ(k[6], fusion::PieceKind::kUnknown) << "a small box 1 m beside the robot";
   // A camera that ran B.a: its robot parts inside a cone are the robot's shadow, wherever along
