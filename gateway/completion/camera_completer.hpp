@@ -9,9 +9,9 @@
 //   level 2 object pixels    the segmentation image rebuilt from the pixels, then as level 1
 //   level 3 object points    each pixel recovered from its points, then as level 2
 //   level 4 hull vertices    each hull rebuilt (hull3d); B.a here: a hull counts as the robot's
-//                            shadow only when provably inside a rendered shadow cone (the
-//                            camera's robot parts too: it ran B.a to keep them out of the
-//                            objects' hulls, not to decide for the gateway)
+//                            shadow only when provably inside a rendered shadow cone, and only
+//                            a robot part of the camera's or, without its B.a, a colour
+//                            camera's detected hull (level 4 robot rule below)
 //   level 5 minimum distance only the virtual part: robot shadow cones and outside pieces, for
 //                            the plausibility check of ARCHITECTURE.md principle 2
 //
