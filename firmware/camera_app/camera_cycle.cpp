@@ -212,6 +212,7 @@ CycleOutcome CameraCycle::run_once() {
   meta.frame_number = static_cast<std::uint32_t>(frame.sequence);
   meta.capture_ns = capture_sys;
   meta.corrupt = (frame.flags & hal::frame_flag::kCorrupt) != 0;
+  meta.unsynchronised = !control_.synchronised();
   if (meta.corrupt) ++counters_.corrupt_frames;
   const pipeline::RobotJoints* robot = robot_for(capture_sys);
 

@@ -83,6 +83,8 @@ std::string_view to_string(CompletionError e) {
       return "more pieces than the pool holds";
     case CompletionError::kNoThresholds:
       return "depth frame without the foreground thresholds it was segmented with";
+    case CompletionError::kNotSynchronised:
+      return "captured before the camera had a time reference: its age is unknown";
   }
   return "?";
 }
@@ -252,6 +254,12 @@ bool CameraCompleter::check_frame(const wire::FrameInfo& f, CompletionError& e) 
     e = CompletionError::kWrongCameraKind;
     return false;
   }
+  // Its capture stamp is the camera's own clock (PROTOCOL.md 5.8): the fusion could not grow its
+  // pieces by their true age, nor pick the robot state they were seen with.
+  if ((f.flags & wire::frame_flag::kNotSynchronised) != 0) {
+    e = CompletionError::kNotSynchronised;
+    return false;
+  }
   return true;
 }
 
@@ -321,6 +329,9 @@ const fusion::CameraOccupancy& CameraCompleter::safe_state(int level, std::uint6
       break;
     case CompletionError::kNoThresholds:
       ++counters_.no_thresholds;
+      break;
+    case CompletionError::kNotSynchronised:
+      ++counters_.not_synchronised;
       break;
     case CompletionError::kOk:
       break;

@@ -82,10 +82,11 @@
 // pieces of the kept thresholds, if any, join the virtual part (more space in which another
 // camera's detected object refutes this camera's distance: only ever more conservative).
 //
-// Safe state (bad payload, wrong camera kind, shape mismatch, counts beyond capacity, level 0
-// before learning, depth levels 1..4 without their thresholds, level 5 without a robot state, a
-// pool overflow): valid = false and one piece, the whole monitored volume as kUnseen, so a
-// consumer that ignores `valid` still stays safe; last_error() says why, counters() count it.
+// Safe state (bad payload, wrong camera kind, an unsynchronised capture stamp, shape mismatch,
+// counts beyond capacity, level 0 before learning, depth levels 1..4 without their thresholds,
+// level 5 without a robot state, a pool overflow): valid = false and one piece, the whole monitored
+// volume as kUnseen, so a consumer that ignores `valid` still stays safe; last_error() says why,
+// counters() count it.
 //
 // Memory: everything at construction (pipeline, wire buffers for the capacities, hull pool, 3D
 // hull scratch); learn()/finish_learning() allocate (start-up). complete() never allocates.
@@ -138,6 +139,7 @@ enum class CompletionError : std::uint8_t {
   kNoRobotState,     // level 5 without a usable robot state: the shadow is unknown
   kPoolOverflow,     // more pieces than the pool holds
   kNoThresholds,     // depth levels 1..4: the frame's foreground thresholds are not known here
+  kNotSynchronised,  // captured before the camera's first time reference: its age is unknown
 };
 std::string_view to_string(CompletionError e);
 
@@ -145,7 +147,8 @@ struct CompleterCounters {
   std::uint64_t frames = 0;
   std::uint64_t safe_states = 0;  // frames answered with the safe state
   std::uint64_t malformed = 0, capacity = 0, wrong_kind = 0, shape = 0, unsupported = 0,
-                not_learned = 0, no_robot_state = 0, pool_overflow = 0, no_thresholds = 0;
+                not_learned = 0, no_robot_state = 0, pool_overflow = 0, no_thresholds = 0,
+                not_synchronised = 0;
   std::uint64_t degraded = 0;             // valid frames with degraded set
   std::uint64_t robot_skipped = 0;        // frames (levels 0..4) completed without B.a
   std::uint64_t shadow_hulls = 0;         // level-4 hulls counted as robot shadow

@@ -20,7 +20,10 @@ inline constexpr std::uint32_t kNoDistance = 1u << 8;       // no valid distance
 inline constexpr std::uint32_t kShutdown = 1u << 9;         // SIGTERM: the last frame is a stop
 // A camera's workcell digest (its status) is not the gateway's, or it has sent none yet.
 inline constexpr std::uint32_t kCameraWorkcell = 1u << 10;
-inline constexpr int kCount = 11;
+// A camera's newest frame was captured before its first time reference (PROTOCOL.md 5.8): how
+// old it is cannot be known.
+inline constexpr std::uint32_t kCameraUnsynchronised = 1u << 11;
+inline constexpr int kCount = 12;
 }  // namespace fault
 
 // The name of fault bit i (0..fault::kCount-1), e.g. "camera_silent"; "unknown" beyond.

@@ -31,7 +31,7 @@ ctl::LimitReason reason_for(std::uint32_t faults, SafetyState state) {
     return ctl::LimitReason::kControllerLink;
   }
   if (faults & fault::kCameraSilent) return ctl::LimitReason::kCameraTimeout;
-  if (faults & (fault::kCameraInvalid | fault::kCameraDegraded)) {
+  if (faults & (fault::kCameraInvalid | fault::kCameraDegraded | fault::kCameraUnsynchronised)) {
     return ctl::LimitReason::kCameraInvalid;
   }
   if (faults & fault::kOverrun) return ctl::LimitReason::kOverrun;
@@ -129,6 +129,7 @@ const char* camera_state(const CameraCycleStatus& c) {
   if (c.invalid) return "invalid";
   if (c.workcell_digest == 0) return "unverified";
   if (!c.workcell_same) return "other_workcell";
+  if (c.error == completion::CompletionError::kNotSynchronised) return "unsynchronised";
   if (!c.occupancy_valid) return "unusable";
   return "ok";
 }
@@ -277,6 +278,9 @@ const CycleReport& Gateway::cycle() {
     if (st.silent) faults |= fault::kCameraSilent;
     if (st.invalid) faults |= fault::kCameraInvalid;
     if (!st.workcell_same) faults |= fault::kCameraWorkcell;
+    if (st.error == completion::CompletionError::kNotSynchronised) {
+      faults |= fault::kCameraUnsynchronised;
+    }
     if (st.silent) continue;  // left out: the intersection without it is a superset
     occ_in[n_occ++] = occupancies_[i];
     if (st.level == 5) dist_in[n_dist++] = distances_[i];

@@ -53,7 +53,8 @@ struct CameraCycleStatus {
 };
 
 // One word for logs, cycles.jsonl and the web view: waiting, silent, invalid, unverified (no
-// workcell digest yet), other_workcell, unusable (no valid occupancy this cycle) or ok.
+// workcell digest yet), other_workcell, unsynchronised (its frame was captured before its first
+// time reference), unusable (no valid occupancy this cycle) or ok.
 const char* camera_state(const CameraCycleStatus& c);
 
 enum class CycleStep : std::uint8_t { kIntake, kCompletion, kFusion, kSsm, kSend, kCount };

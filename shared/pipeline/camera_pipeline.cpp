@@ -707,6 +707,7 @@ const FrameResult& CameraPipeline::Impl::run(const DepthFrame* df, const BayerFr
   // The thresholds this frame is segmented with (PROTOCOL.md 5.1); the gateway's own runs name
   // none.
   r.info.thresholds = depth && !gateway ? thresholds_generation : 0;
+  if (meta.unsynchronised) r.info.flags |= wire::frame_flag::kNotSynchronised;
   ++counters.frames;
   const ImageView<std::uint8_t> cls(width, height, classes);
   StageTimer timer(r);

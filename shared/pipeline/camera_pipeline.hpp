@@ -70,6 +70,9 @@ struct FrameMeta {
   std::uint32_t frame_number = 0;
   std::uint64_t capture_ns = 0;
   bool corrupt = false;  // hal frame_flag::kCorrupt: every pixel is treated as invalid
+  // The capture stamp is not on the gateway's time base (no time reference yet): the frame
+  // carries frame_flag::kNotSynchronised, and the gateway does not use it.
+  bool unsynchronised = false;
 };
 
 // Stage times of the last process() call (steady clock), nanoseconds; 0 for skipped stages.

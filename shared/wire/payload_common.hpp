@@ -19,7 +19,11 @@ namespace frame_flag {
 inline constexpr std::uint16_t kDegraded = 1u << 0;          // camera not fully trustworthy
 inline constexpr std::uint16_t kCapacityOverflow = 1u << 1;  // a capacity overflowed: merged
 inline constexpr std::uint16_t kRobotStateStale = 1u << 2;   // robot state older than allowed
-inline constexpr std::uint16_t kDefined = kDegraded | kCapacityOverflow | kRobotStateStale;
+// Revision 5: captured before the camera had a time reference (PROTOCOL.md 5.8): the capture
+// stamp is the camera's own clock, its age at the gateway unknown.
+inline constexpr std::uint16_t kNotSynchronised = 1u << 3;
+inline constexpr std::uint16_t kDefined =
+    kDegraded | kCapacityOverflow | kRobotStateStale | kNotSynchronised;
 }  // namespace frame_flag
 
 // Prefix of payload types 0..5 (12 bytes, PROTOCOL.md table 5.1).

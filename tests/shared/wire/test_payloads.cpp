@@ -161,7 +161,7 @@ TEST(Payload, RawImagesRoundTrip) {
     const std::size_t n = std::size_t{w} * h;
     RawImageInfo info;
     info.frame.frame_number = static_cast<std::uint32_t>(rng());
-    info.frame.flags = static_cast<std::uint16_t>(rng() % 8);
+    info.frame.flags = static_cast<std::uint16_t>(rng() % 16);
     info.width = w;
     info.height = h;
     std::vector<float> range(n);
@@ -235,6 +235,14 @@ TEST(Payload, RawImageValidation) {
   p = good;
   p[16] = std::byte{2};  // Bayer format for a depth camera
   EXPECT_EQ(decode_raw_image(p, limits, out, r, v, {}), Error::kBadValue);
+  // Frame flags (PROTOCOL.md 5.1, byte 8): bit 3 (revision 5: not time-synchronised) is defined,
+  // bit 4 is not.
+  p = good;
+  p[8] = std::byte{0x08};
+  ASSERT_EQ(decode_raw_image(p, limits, out, r, v, {}), Error::kOk);
+  EXPECT_EQ(out.frame.flags, frame_flag::kNotSynchronised);
+  p[8] = std::byte{0x10};
+  EXPECT_EQ(decode_raw_image(p, limits, out, r, v, {}), Error::kReservedNonZero);
   p = good;
   store_u16(p.data() + 12, 0);  // zero width
   EXPECT_EQ(decode_raw_image(p, limits, out, r, v, {}), Error::kBadValue);
