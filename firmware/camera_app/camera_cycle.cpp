@@ -170,6 +170,7 @@ void CameraCycle::send_status(const pipeline::FrameResult* r, std::uint64_t capt
   if (!control_.synchronised()) s.flags |= wire::status_flag::kNotSynchronised;
   s.config_id = config_id_;
   s.workcell_digest = config_.workcell_digest;
+  s.calibration_digest = config_.workcell_digest != 0 ? config_.calibration_digest : 0;
   const hal::SourceStats src = source_.stats();
   s.frames_captured = static_cast<std::uint32_t>(src.captured);
   s.frames_dropped = static_cast<std::uint32_t>(src.dropped);

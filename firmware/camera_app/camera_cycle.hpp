@@ -39,6 +39,9 @@ struct CycleConfig {
   // The digest of the workcell this camera runs, sent in every status (PROTOCOL.md 5.5.1) for
   // the gateway to check against its own; 0 sends none.
   std::uint32_t workcell_digest = 0;
+  // The digest of this camera's calibration (PROTOCOL.md 5.5.2), sent after the workcell's; 0
+  // sends none (nor does a status without a workcell digest).
+  std::uint32_t calibration_digest = 0;
 };
 
 enum class CycleOutcome : std::uint8_t { kFrame, kTimeout, kEnd, kError };

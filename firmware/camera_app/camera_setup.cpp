@@ -16,6 +16,7 @@
 #include "hal/sim/world.hpp"
 #include "hal/udp/endpoint.hpp"
 #include "hal/udp/udp_link.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "shared/camera/camera_file.hpp"
 #include "shared/camera/workcell_digest.hpp"
 #include "shared/robot/urdf_loader.hpp"
@@ -270,6 +271,7 @@ std::unique_ptr<CameraRuntime> set_up_camera(const CliOptions& o) {
   cc.max_datagram = rt->board.max_datagram;
   cc.robot_dof = robot_model.dof;
   cc.workcell_digest = digest;
+  cc.calibration_digest = cam::calibration_digest(model);
   const double fps = rt->source->info().fps > 0 ? rt->source->info().fps : model.fps;
   cc.dequeue_timeout_ns = static_cast<std::uint64_t>(std::max(1.0, 10.0 / fps) * 1e9);
   const std::size_t window =

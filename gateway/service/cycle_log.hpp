@@ -31,7 +31,7 @@ std::size_t format_cycle_json(const CycleReport& r, std::span<char> out,
 // every fault named, and per camera its widest entry (64-bit counters, the longest names) are
 // under half of it (test_cycle_log.cpp formats such lines).
 constexpr std::size_t cycle_line_capacity(std::size_t cameras) {
-  return 3072 + 512 * cameras;
+  return 3072 + 576 * cameras;
 }
 
 class CycleLog {

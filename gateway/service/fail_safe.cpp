@@ -5,9 +5,10 @@ namespace vigil::gateway {
 
 const char* fault_name(int i) {
   static constexpr const char* kNames[fault::kCount] = {
-      "startup",         "camera_silent",    "camera_invalid",  "camera_degraded",
-      "controller_lost", "controller_fault", "overrun",         "fusion_overflow",
-      "no_distance",     "shutdown",         "camera_workcell", "camera_unsynchronised"};
+      "startup",           "camera_silent",    "camera_invalid",  "camera_degraded",
+      "controller_lost",   "controller_fault", "overrun",         "fusion_overflow",
+      "no_distance",       "shutdown",         "camera_workcell", "camera_unsynchronised",
+      "camera_calibration"};
   return i >= 0 && i < fault::kCount ? kNames[i] : "unknown";
 }
 

@@ -23,7 +23,10 @@ inline constexpr std::uint32_t kCameraWorkcell = 1u << 10;
 // A camera's newest frame was captured before its first time reference (PROTOCOL.md 5.8): how
 // old it is cannot be known.
 inline constexpr std::uint32_t kCameraUnsynchronised = 1u << 11;
-inline constexpr int kCount = 12;
+// A camera's calibration digest (its status) is not the one of the gateway's copy of its file, or
+// it has sent none yet.
+inline constexpr std::uint32_t kCameraCalibration = 1u << 12;
+inline constexpr int kCount = 13;
 }  // namespace fault
 
 // The name of fault bit i (0..fault::kCount-1), e.g. "camera_silent"; "unknown" beyond.

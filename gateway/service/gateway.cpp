@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "gateway/ssm/arm_extension.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "shared/robot/urdf_loader.hpp"
 #include "shared/timing/steady_ns.hpp"
 
@@ -35,7 +36,7 @@ ctl::LimitReason reason_for(std::uint32_t faults, SafetyState state) {
     return ctl::LimitReason::kCameraInvalid;
   }
   if (faults & fault::kOverrun) return ctl::LimitReason::kOverrun;
-  if (faults & (fault::kNoDistance | fault::kCameraWorkcell)) {
+  if (faults & (fault::kNoDistance | fault::kCameraWorkcell | fault::kCameraCalibration)) {
     return ctl::LimitReason::kConfiguration;
   }
   if (faults != 0 || state != SafetyState::kMonitoring) return ctl::LimitReason::kStartup;
@@ -78,6 +79,7 @@ Gateway::Gateway(const GatewayConfig& config, hal::CanTransport& controller, hal
     s.pipeline.level = c.level;
     completers_.push_back(std::make_unique<completion::CameraCompleter>(
         c.file.node_id, c.file.model, robot_, config.workcell.monitored_volume, cap, s));
+    calibration_digests_.push_back(cam::calibration_digest(c.file.model));
     CameraCycleStatus st;
     st.node_id = c.file.node_id;
     st.level = c.level;
@@ -127,8 +129,9 @@ const char* camera_state(const CameraCycleStatus& c) {
   if (!c.seen) return "waiting";
   if (c.silent) return "silent";
   if (c.invalid) return "invalid";
-  if (c.workcell_digest == 0) return "unverified";
+  if (c.workcell_digest == 0 || c.calibration_digest == 0) return "unverified";
   if (!c.workcell_same) return "other_workcell";
+  if (!c.calibration_same) return "other_calibration";
   if (c.error == completion::CompletionError::kNotSynchronised) return "unsynchronised";
   if (!c.occupancy_valid) return "unusable";
   return "ok";
@@ -224,6 +227,9 @@ void Gateway::complete_cameras(std::uint64_t now) {
         ls.has_status && ls.has_frame && ls.status_session == ls.frame.header.session;
     st.workcell_digest = status_of_frames ? ls.status.workcell_digest : 0;
     st.workcell_same = st.workcell_digest != 0 && st.workcell_digest == config_.workcell_digest;
+    st.calibration_digest = status_of_frames ? ls.status.calibration_digest : 0;
+    st.calibration_same =
+        st.calibration_digest != 0 && st.calibration_digest == calibration_digests_[i];
     st.rejected = intake_->stats(i).rejected() + ls.address_masquerades;
     st.lost = intake_->stats(i).lost_messages;
   }
@@ -278,6 +284,7 @@ const CycleReport& Gateway::cycle() {
     if (st.silent) faults |= fault::kCameraSilent;
     if (st.invalid) faults |= fault::kCameraInvalid;
     if (!st.workcell_same) faults |= fault::kCameraWorkcell;
+    if (!st.calibration_same) faults |= fault::kCameraCalibration;
     if (st.error == completion::CompletionError::kNotSynchronised) {
       faults |= fault::kCameraUnsynchronised;
     }

@@ -50,11 +50,15 @@ struct CameraCycleStatus {
   // protective stop (fault::kCameraWorkcell).
   std::uint32_t workcell_digest = 0;
   bool workcell_same = false;
+  // Likewise the digest of the camera's calibration (PROTOCOL.md 5.5.2) against the one of the
+  // gateway's copy of its camera file (fault::kCameraCalibration until it is).
+  std::uint32_t calibration_digest = 0;
+  bool calibration_same = false;
 };
 
 // One word for logs, cycles.jsonl and the web view: waiting, silent, invalid, unverified (no
-// workcell digest yet), other_workcell, unsynchronised (its frame was captured before its first
-// time reference), unusable (no valid occupancy this cycle) or ok.
+// workcell or calibration digest yet), other_workcell, other_calibration, unsynchronised (its frame
+// was captured before its first time reference), unusable (no valid occupancy this cycle) or ok.
 const char* camera_state(const CameraCycleStatus& c);
 
 enum class CycleStep : std::uint8_t { kIntake, kCompletion, kFusion, kSsm, kSend, kCount };
@@ -136,7 +140,8 @@ class Gateway {
   std::vector<fusion::CameraOccupancy> occupancies_;
   std::vector<std::uint32_t> thresholds_session_;  // per camera: session of the kept thresholds
   std::vector<fusion::CameraDistance> distances_;
-  std::vector<std::uint32_t> config_acked_;  // config id each camera reported in effect
+  std::vector<std::uint32_t> config_acked_;         // config id each camera reported in effect
+  std::vector<std::uint32_t> calibration_digests_;  // of each camera file's model (5.5.2)
   std::unique_ptr<fusion::Fusion> fusion_;
   ctl::GatewayReceiver receiver_;
   ctl::GatewayTransmitter transmitter_;

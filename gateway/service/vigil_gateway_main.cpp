@@ -47,6 +47,7 @@
 #include "hal/can/socketcan_transport.hpp"
 #include "hal/posix/lockstep_clock.hpp"
 #include "hal/posix/monotonic_clock.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "shared/config/error.hpp"
 
 namespace {
@@ -308,6 +309,7 @@ int main(int argc, char** argv) {
   vigil::gateway::SafetyState last_state = vigil::gateway::SafetyState::kProtectiveStop;
   std::uint32_t last_faults = ~0u;
   std::vector<std::uint32_t> logged_digest(config.cameras.size(), 0);  // per camera
+  std::vector<std::uint32_t> logged_calibration(config.cameras.size(), 0);
   while (!g_stop.load()) {
     if (g_reload.exchange(false)) {
       try {
@@ -346,6 +348,18 @@ int main(int argc, char** argv) {
           "event=camera_workcell camera={} digest={:08x} expected={:08x} (the camera runs another "
           "workcell than {}: protective stop until it runs this one)",
           config.cameras[i].file.id, c.workcell_digest, config.workcell_digest, config.path);
+    }
+    for (std::size_t i = 0; i < r.cameras.size() && i < logged_calibration.size(); ++i) {
+      const vigil::gateway::CameraCycleStatus& c = r.cameras[i];
+      if (c.calibration_digest == 0 || c.calibration_digest == logged_calibration[i]) continue;
+      logged_calibration[i] = c.calibration_digest;
+      if (c.calibration_same) continue;
+      log->error(
+          "event=camera_calibration camera={} digest={:08x} expected={:08x} (the board runs "
+          "another calibration than {}: protective stop until it runs this one)",
+          config.cameras[i].file.id, c.calibration_digest,
+          vigil::cam::calibration_digest(config.cameras[i].file.model),
+          config.cameras[i].file.path);
     }
     if (r.state != last_state || r.faults != last_faults) {
       log->info("event=state state={} faults={} latched={} limit={:.2f}", to_string(r.state),

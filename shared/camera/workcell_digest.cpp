@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include "shared/camera/digest_bytes.hpp"
 #include "shared/config/error.hpp"
 #include "shared/wire/crc32c.hpp"
 
@@ -15,18 +16,9 @@ namespace {
 
 constexpr std::array<char, 4> kTag = {'V', 'W', 'C', '1'};
 
-// Round half away from zero to a multiple of 1e-6: metres to µm, rotation entries to 1e-6.
-std::int64_t quantised(double v) {
-  return std::llround(v * 1e6);
-}
-
-void put_u64(std::vector<std::byte>& out, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i)
-    out.push_back(static_cast<std::byte>((v >> (8 * i)) & 0xFFu));
-}
-void put_i64(std::vector<std::byte>& out, std::int64_t v) {
-  put_u64(out, static_cast<std::uint64_t>(v));  // two's complement, little-endian
-}
+using digest::put_i64;
+using digest::put_u64;
+using digest::quantised;
 
 using Box6 = std::array<std::int64_t, 6>;
 Box6 box(const geo::Aabb& b) {

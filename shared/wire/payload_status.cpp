@@ -86,7 +86,8 @@ Error decode_minimum_distance(std::span<const std::byte> payload, MinimumDistanc
 
 Result<std::size_t> encode_camera_status(const CameraStatus& s, std::span<std::byte> out) {
   if (s.level > kMaxLevel || !valid_camera_kind(static_cast<std::uint8_t>(s.camera)) ||
-      (s.flags & ~status_flag::kDefined) != 0) {
+      (s.flags & ~status_flag::kDefined) != 0 ||
+      (s.calibration_digest != 0 && s.workcell_digest == 0)) {
     return {0, Error::kBadArgument};
   }
   ByteWriter w(out);
@@ -101,6 +102,7 @@ Result<std::size_t> encode_camera_status(const CameraStatus& s, std::span<std::b
   w.u32(s.wire_faults);
   w.u32(s.cycle_time_us);
   if (s.workcell_digest != 0) w.u32(s.workcell_digest);  // canonical: no digest, no field
+  if (s.calibration_digest != 0) w.u32(s.calibration_digest);
   if (!w.ok()) return {0, Error::kNoSpace};
   return {w.size(), Error::kOk};
 }
@@ -118,13 +120,17 @@ Error decode_camera_status(std::span<const std::byte> payload, CameraStatus& out
   s.robot_state_sequence = r.u32();
   s.wire_faults = r.u32();
   s.cycle_time_us = r.u32();
-  // Revision 3 ends here (no digest); revision 4 adds a non-zero digest.
+  // Revision 3 ends here (no digest); revision 4 adds a non-zero workcell digest, revision 5 a
+  // non-zero calibration digest after it.
   const bool digest = r.ok() && r.remaining() != 0;
   if (digest) s.workcell_digest = r.u32();
+  const bool calibration = r.ok() && r.remaining() != 0;
+  if (calibration) s.calibration_digest = r.u32();
   if (Error e = finish(r); e != Error::kOk) return e;
   if ((s.flags & ~status_flag::kDefined) != 0) return Error::kReservedNonZero;
   if (s.level > kMaxLevel || !valid_camera_kind(kind)) return Error::kBadValue;
   if (digest && s.workcell_digest == 0) return Error::kBadValue;
+  if (calibration && s.calibration_digest == 0) return Error::kBadValue;
   s.camera = static_cast<CameraKind>(kind);
   out = s;
   return Error::kOk;

@@ -66,12 +66,17 @@ struct CameraStatus {
   // Digest of the workcell the camera runs (PROTOCOL.md 5.5.1, shared/camera/workcell_digest.hpp);
   // 0: none given (the revision-3 layout, 4 bytes shorter).
   std::uint32_t workcell_digest = 0;
+  // Digest of the camera's calibration (PROTOCOL.md 5.5.2, shared/camera/calibration_digest.hpp);
+  // 0: none given (the revision-4 layout, 4 bytes shorter). Only with a workcell digest.
+  std::uint32_t calibration_digest = 0;
   friend bool operator==(const CameraStatus&, const CameraStatus&) = default;
 };
-inline constexpr std::size_t kCameraStatusSize = 36;
-inline constexpr std::size_t kCameraStatusSizeNoDigest = 32;  // revision 3, workcell_digest 0
-static_assert(kCameraStatusSize == 1 + 1 + 2 + 8 * 4, "u8 u8 u16, then eight u32");
-static_assert(kCameraStatusSizeNoDigest == kCameraStatusSize - 4);
+inline constexpr std::size_t kCameraStatusSize = 40;
+inline constexpr std::size_t kCameraStatusSizeNoCalibration = 36;  // revision 4
+inline constexpr std::size_t kCameraStatusSizeNoDigest = 32;       // revision 3, no digests
+static_assert(kCameraStatusSize == 1 + 1 + 2 + 9 * 4, "u8 u8 u16, then nine u32");
+static_assert(kCameraStatusSizeNoCalibration == kCameraStatusSize - 4);
+static_assert(kCameraStatusSizeNoDigest == kCameraStatusSize - 8);
 
 inline constexpr std::uint8_t kMaxLevel = 5;
 

@@ -12,7 +12,8 @@ with a configuration message. Exits 0 when the camera:
     level 1..4 frame, every level 1..4 frame names their generation, and none come at level 5,
   - accepts our robot states (its status echoes our last state sequence),
   - sends in every status the digest of the scenario's workcell (PROTOCOL.md 5.5.1), as
-    workcell_digest_reference.py computes it from the scenario file,
+    workcell_digest_reference.py computes it from the scenario file, and one non-zero digest
+    of its calibration (5.5.2) in all of them,
   - exits 0 and says the gateway was answering.
 usage: gateway_peer.py VIGIL_CAM BOARD SCENARIO CAMERA_ID NODE_ID START_LEVEL NEW_LEVEL"""
 import os
@@ -55,6 +56,7 @@ def main():
     problems, partial = [], {}
     expected_digest = scenario_digest(scenario)
     statuses, level_types, events = [], [], []
+    calibrations = set()
     thresholds_generation = None
     peer, seq, last_robot_seq = None, 0, 0
     config_sent_at, last_state = None, 0.0
@@ -118,10 +120,15 @@ def main():
         if ptype == 16:
             level, kind, flags, config_id = struct.unpack_from("<BBHI", payload)
             robot_seq, = struct.unpack_from("<I", payload, 20)
-            digest = struct.unpack_from("<I", payload, 32)[0] if len(payload) == 36 else 0
+            digest = struct.unpack_from("<I", payload, 32)[0] if len(payload) == 40 else 0
             if digest != expected_digest:
                 problems.append(f"status digest {digest:08x}, the scenario's workcell is "
                                 f"{expected_digest:08x}")
+            # The calibration digest (5.5.2) follows; one camera, one calibration.
+            calibration = struct.unpack_from("<I", payload, 36)[0] if len(payload) == 40 else 0
+            if calibration == 0:
+                problems.append(f"status of {len(payload)} bytes without a calibration digest")
+            calibrations.add(calibration)
             statuses.append((level, config_id, robot_seq))
             events.append(("status", level, config_id))
         elif ptype <= 5:
@@ -151,6 +158,8 @@ def main():
         problems.append("vigil-cam did not finish")
     if proc.returncode != 0:
         problems.append(f"vigil-cam exit status {proc.returncode}")
+    if len(calibrations) > 1:
+        problems.append(f"calibration digests {sorted(calibrations)} from one camera")
     if not statuses:
         problems.append("no status message")
     else:

@@ -27,6 +27,7 @@
 #include "hal/sim/sim_frame_source.hpp"
 #include "hal/sim/world.hpp"
 #include "hal/udp/udp_link.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "shared/camera/workcell_digest.hpp"
 #include "shared/controller/controller_end.hpp"
 #include "shared/pipeline/camera_pipeline.hpp"
@@ -179,14 +180,16 @@ class GatewayWorkcell {
   // Camera i's link to the gateway (to wrap it).
   hal::DatagramLink& camera_link(std::size_t i) { return *cameras_[i].link; }
   // Camera i's firmware restarts: a new cycle with a new session (its background stays learned),
-  // sending through `via` (null: its own link), with `workcell_digest` in its status (nullopt:
-  // the one it had).
+  // sending through `via` (null: its own link), with `workcell_digest` and `calibration_digest`
+  // in its status (nullopt: the one it had).
   void restart_camera(std::size_t i, hal::DatagramLink* via,
-                      std::optional<std::uint32_t> workcell_digest = std::nullopt) {
+                      std::optional<std::uint32_t> workcell_digest = std::nullopt,
+                      std::optional<std::uint32_t> calibration_digest = std::nullopt) {
     SimCamera& c = cameras_[i];
     firmware::CycleConfig cc = c.config;
     cc.session += 1000;
     if (workcell_digest) cc.workcell_digest = *workcell_digest;
+    if (calibration_digest) cc.calibration_digest = *calibration_digest;
     c.config = cc;
     c.cycle.reset();
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, via ? *via : *c.link, clock_,
@@ -246,6 +249,7 @@ class GatewayWorkcell {
     cc.dequeue_timeout_ns = 0;
     cc.robot_dof = world_.robot_model().dof;
     cc.workcell_digest = gateway_->config().workcell_digest;  // the same cell as the gateway's
+    cc.calibration_digest = cam::calibration_digest(c.source->camera());  // and calibration
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, *c.link, clock_, *c.pipeline,
                                                       gc.capacity, cc, nullptr, 4096);
     c.config = cc;

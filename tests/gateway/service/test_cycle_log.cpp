@@ -27,6 +27,8 @@ TEST(CycleLog, EachCameraNamesTheKindOfItsClosestPiece) {
     cams[i].occupancy_valid = true;
     cams[i].workcell_digest = 0xF0A0AE12u;
     cams[i].workcell_same = true;
+    cams[i].calibration_digest = 0x1CCFF4B5u;
+    cams[i].calibration_same = true;
   }
   cams[0].level = 3;
   cams[0].use = fusion::CameraUse::kFused;
@@ -79,7 +81,9 @@ TEST(CycleLog, TheWidestLineFitsTheCapacityForItsCameras) {
       c.level = std::numeric_limits<int>::min();
       c.seen = true;
       c.workcell_digest = 1;
-      c.workcell_same = false;  // "other_workcell": the longest state
+      c.workcell_same = true;
+      c.calibration_digest = 1;
+      c.calibration_same = false;  // "other_calibration": the longest state
       c.age_ns = kMax;
       c.use = fusion::CameraUse::kImplausible;
       c.has_closest = true;

@@ -1,15 +1,17 @@
-// The workcell a camera runs is checked on the wire (PROTOCOL.md 5.5.1), not only in the
-// gateway's copy of its file: the real camera cycles send their digest in every status. A camera
-// that restarts with another cell's digest, with none, or whose new session's statuses do not
-// arrive (its old session's status says nothing about the file it runs now) holds the gateway in
-// protective stop (fault camera_workcell) from its new session's first frame on, until a status
-// of that session shows the gateway's own cell.
+// The workcell a camera runs (PROTOCOL.md 5.5.1) and its calibration (5.5.2) are checked on the
+// wire, not only in the gateway's copy of its file: the real camera cycles send their digests in
+// every status. A camera that restarts with another cell's or calibration's digest, with none, or
+// whose new session's statuses do not arrive (its old session's status says nothing about the
+// file it runs now) holds the gateway in protective stop (fault camera_workcell or
+// camera_calibration) from its new session's first frame on, until a status of that session
+// shows the gateway's own.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 
 #include "gateway/service/cycle_log.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "tests/gateway/service/gateway_workcell.hpp"
 
 namespace vigil::gateway::test {
@@ -82,6 +84,38 @@ TEST(GatewayWorkcellDigest, ACameraRunningAnotherWorkcellStopsTheRobotUntilItRun
   cell.restart_camera(kCamera, nullptr, own);
   const Stretch back = run(cell, 0.8, true);
   EXPECT_GT(back.monitoring_after_new_frame, 20) << "recovery_s is 0 in this workcell";
+  EXPECT_EQ(back.state, "ok");
+}
+
+// The board's calibration (PROTOCOL.md 5.5.2) is checked the same way: a board flashed with
+// another camera's file places its pieces where the gateway's copy does not expect them.
+TEST(GatewayWorkcellDigest, ACameraWithAnotherCalibrationStopsTheRobotUntilItHasThisOne) {
+  GatewayWorkcell cell(kScenario);
+  const std::uint32_t own =
+      cam::calibration_digest(cell.gateway().config().cameras[kCamera].file.model);
+  EXPECT_GT(run(cell, 1.0, false).monitoring, 20);
+
+  cell.restart_camera(kCamera, nullptr, std::nullopt, own ^ 0x00000100u);
+  const Stretch other = run(cell, 0.6, true);
+  ASSERT_GT(other.after_new_frame, 30);
+  EXPECT_EQ(other.monitoring_after_new_frame, 0);
+  EXPECT_EQ(other.workcell_faults_after_new_frame, 0);
+  EXPECT_EQ(other.state, "other_calibration");
+  char line[8192];
+  const std::size_t n = format_cycle_json(cell.step(), line, 0);
+  ASSERT_GT(n, 0u);
+  EXPECT_NE(std::string(line, n).find("camera_calibration"), std::string::npos) << line;
+
+  // Older firmware without the calibration digest is not known to run this calibration.
+  cell.restart_camera(kCamera, nullptr, std::nullopt, 0u);
+  const Stretch none = run(cell, 0.4, true);
+  ASSERT_GT(none.after_new_frame, 20);
+  EXPECT_EQ(none.monitoring_after_new_frame, 0);
+  EXPECT_EQ(none.state, "unverified");
+
+  cell.restart_camera(kCamera, nullptr, std::nullopt, own);
+  const Stretch back = run(cell, 0.8, true);
+  EXPECT_GT(back.monitoring_after_new_frame, 20);
   EXPECT_EQ(back.state, "ok");
 }
 

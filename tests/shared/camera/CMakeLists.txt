@@ -6,4 +6,8 @@ if(VIGIL_SYSTEM_PYTHON)
            COMMAND ${VIGIL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/workcell_digest_vector.py
                    ${PROJECT_SOURCE_DIR}/shared/wire/PROTOCOL.md)
   set_tests_properties(workcell_digest_vector PROPERTIES LABELS "oracle" TIMEOUT 30)
+  add_test(NAME calibration_digest_vector
+           COMMAND ${VIGIL_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibration_digest_vector.py
+                   ${PROJECT_SOURCE_DIR}/shared/wire/PROTOCOL.md)
+  set_tests_properties(calibration_digest_vector PROPERTIES LABELS "oracle" TIMEOUT 30)
 endif()

@@ -360,7 +360,8 @@ int main(int argc, char** argv) {
   md.detected_distance = 0.75f;
   payload_seed(5, encode_minimum_distance(md, buf).value);
   CameraStatus st;
-  st.workcell_digest = 0xF0A0AE12u;  // the 36-byte layout; the 32-byte one is its prefix
+  st.workcell_digest = 0xF0A0AE12u;  // the 40-byte layout; the 36- and 32-byte ones: prefixes
+  st.calibration_digest = 0x1234ABCDu;
   payload_seed(6, encode_camera_status(st, buf).value);
   const double q[] = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
   payload_seed(7, encode_robot_state(RobotStateInfo{}, q, buf).value);

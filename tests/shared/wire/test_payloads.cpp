@@ -512,29 +512,45 @@ TEST(Payload, CameraStatusRoundTripAndValidation) {
   s.wire_faults = 7;
   s.cycle_time_us = 250;
   s.workcell_digest = 0xF0A0AE12u;
+  s.calibration_digest = 0x1234ABCDu;
   Bytes buf(64);
   const Bytes p = encoded(encode_camera_status(s, buf), buf);
   EXPECT_EQ(p.size(), kCameraStatusSize);
   EXPECT_EQ(load_u32(p.data() + 4), 42u);           // config id at offset 4
   EXPECT_EQ(load_u32(p.data() + 28), 250u);         // cycle time
-  EXPECT_EQ(load_u32(p.data() + 32), 0xF0A0AE12u);  // workcell digest last
+  EXPECT_EQ(load_u32(p.data() + 32), 0xF0A0AE12u);  // workcell digest
+  EXPECT_EQ(load_u32(p.data() + 36), 0x1234ABCDu);  // calibration digest last
   CameraStatus got;
   ASSERT_EQ(decode_camera_status(p, got), Error::kOk);
   EXPECT_EQ(got, s);
-  // Without a digest: the revision-3 layout, 4 bytes shorter, read back as digest 0.
-  CameraStatus none = s;
+  // Without the calibration digest: the revision-4 layout, read back as calibration 0.
+  CameraStatus no_calibration = s;
+  no_calibration.calibration_digest = 0;
+  const Bytes p4 = encoded(encode_camera_status(no_calibration, buf), buf);
+  EXPECT_EQ(p4.size(), kCameraStatusSizeNoCalibration);
+  EXPECT_TRUE(std::equal(p4.begin(), p4.end(), p.begin()));
+  ASSERT_EQ(decode_camera_status(p4, got), Error::kOk);
+  EXPECT_EQ(got, no_calibration);
+  // Without either digest: the revision-3 layout, read back as digests 0.
+  CameraStatus none = no_calibration;
   none.workcell_digest = 0;
   const Bytes p3 = encoded(encode_camera_status(none, buf), buf);
   EXPECT_EQ(p3.size(), kCameraStatusSizeNoDigest);
   EXPECT_TRUE(std::equal(p3.begin(), p3.end(), p.begin()));
   ASSERT_EQ(decode_camera_status(p3, got), Error::kOk);
   EXPECT_EQ(got, none);
+  // A calibration digest needs a workcell digest before it (the layouts are prefixes).
+  none.calibration_digest = 5;
+  EXPECT_EQ(encode_camera_status(none, buf).error, Error::kBadArgument);
   // A digest field of 0 is not canonical (that is the shorter layout); other lengths: truncated.
   Bytes q = p;
   store_u32(q.data() + 32, 0);
   EXPECT_EQ(decode_camera_status(q, got), Error::kBadValue);
+  q = p;
+  store_u32(q.data() + 36, 0);
+  EXPECT_EQ(decode_camera_status(q, got), Error::kBadValue);
   for (std::size_t n = 0; n < kCameraStatusSize; ++n) {
-    if (n == kCameraStatusSizeNoDigest) continue;
+    if (n == kCameraStatusSizeNoDigest || n == kCameraStatusSizeNoCalibration) continue;
     EXPECT_EQ(decode_camera_status(std::span(p).first(n), got), Error::kTruncated) << n;
   }
   q = p;

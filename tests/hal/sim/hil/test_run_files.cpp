@@ -9,6 +9,8 @@
 
 #include "hal/sim/hil/runner/run_files.hpp"
 #include "hal/sim/scenario.hpp"
+#include "hal/sim/world.hpp"
+#include "shared/camera/calibration_digest.hpp"
 #include "shared/camera/camera_file.hpp"
 #include "shared/camera/workcell_digest.hpp"
 #include "shared/config/yaml_reader.hpp"
@@ -83,7 +85,7 @@ TEST(RunFiles, CameraFilesCarryTheScenariosGuardedVolumes) {
 // The digest each camera sends (PROTOCOL.md 5.5.1) must be the gateway's: vigil-cam --scenario
 // digests the scenario's workcell, the gateway its gateway.yaml; the camera files too. With a
 // rotated, offset base (written as a 4 x 4 matrix, read back) and two guards.
-TEST(RunFiles, EveryFileDigestsToTheWorkcellTheCamerasRun) {
+TEST(RunFiles, EveryFileDigestsToTheWorkcellAndCalibrationTheCamerasRun) {
   sim::test_util::TempDir dir("vigil_test_run_files_digest_");
   std::string text = demo_text();
   const std::string base = "base: {position: [0, 0, 0], rpy: [0, 0, 0]}";
@@ -105,6 +107,15 @@ TEST(RunFiles, EveryFileDigestsToTheWorkcellTheCamerasRun) {
         cam::load_camera_file((dir.path() / "cameras" / c.id / "camera.yaml").string());
     ASSERT_TRUE(f.workcell.has_value()) << c.id;
     EXPECT_EQ(cam::workcell_digest(*f.workcell), cam_digest) << c.id;
+  }
+  // Each camera file (the gateway's copy) has the calibration of the simulated camera that
+  // vigil-cam --scenario runs (camera_setup.cpp: the world's model), so their digests agree.
+  const sim::World world(sc);
+  for (std::size_t i = 0; i < sc.cameras.size(); ++i) {
+    const cam::CameraFile f =
+        cam::load_camera_file((dir.path() / "cameras" / sc.cameras[i].id / "camera.yaml").string());
+    EXPECT_EQ(cam::calibration_digest(f.model), cam::calibration_digest(world.cameras()[i]))
+        << sc.cameras[i].id;
   }
   // And the base is not the identity, so its rows count.
   cam::Workcell plain_base = sim::workcell_of(sc);
