@@ -133,7 +133,10 @@ void CameraCycle::send_thresholds_if_due(const pipeline::FrameResult& r,
     thresholds_sent_generation_ = 0;  // back to levels 1..4 later: send before the first frame
     return;
   }
+  // Time going back: the last ones were sent on another time base (before the first time
+  // reference, or the gateway's previous one), so the gateway refused them as delayed.
   const bool due = r.info.thresholds != thresholds_sent_generation_ ||
+                   capture_system_ns < thresholds_sent_ns_ ||
                    capture_system_ns >= thresholds_sent_ns_ + config_.thresholds_period_ns;
   if (!due) return;
   const std::uint64_t now = std::max(capture_system_ns, control_.to_system_time(clock_.now_ns()));

@@ -301,6 +301,8 @@ void CameraCompleter::forget_thresholds() {
 const fusion::CameraOccupancy& CameraCompleter::safe_state(int level, std::uint64_t capture_ns,
                                                            CompletionError e) {
   error_ = e;
+  // No distance of an earlier frame survives into this one (0: the safe value, if it is used).
+  distance_ = wire::MinimumDistance{};
   ++counters_.safe_states;
   switch (e) {
     case CompletionError::kMalformed:

@@ -221,7 +221,8 @@ class CameraCompleter {
   const fusion::CameraOccupancy& occupancy() const { return occupancy_; }
   CompletionError last_error() const { return error_; }
   const CompleterCounters& counters() const { return counters_; }
-  // The camera's frame info of the last accepted payload (level 5: also its distance).
+  // The camera's frame info of the last accepted payload (level 5: also its distance; after a
+  // safe state the distance is 0).
   const wire::FrameInfo& frame_info() const { return frame_; }
   const wire::MinimumDistance& distance() const { return distance_; }
   // The segmentation image the last level 0..3 frame was completed from (after B.a: kRobot

@@ -128,11 +128,16 @@ std::size_t CameraIntake::poll(std::uint64_t now_ns, std::size_t max_datagrams) 
     const wire::Reception rx = c.endpoint->receive(d, now_ns);
     if (rx.fault != wire::Fault::kNone) {
       ++s.invalid_streak;
+      if (rx.timing_only) {
+        s.has_time_peer = true;
+        s.time_peer = from;
+      }
       continue;
     }
     if (!rx.message) continue;  // a fragment stored
     s.has_peer = true;
     s.peer = from;
+    if (s.has_time_peer && from == s.time_peer) s.has_time_peer = false;  // pinned now
     s.lost_messages += rx.lost_before;
     if (rx.session_restart) s.has_status = false;  // the old session's word is not the new one's
     if (rx.header.type == wire::PayloadType::kCameraStatus) {
@@ -191,7 +196,11 @@ const wire::LinkStats& CameraIntake::stats(std::size_t camera) const {
 bool CameraIntake::send(std::size_t camera, wire::PayloadType type, std::size_t payload_size,
                         std::uint64_t now_ns) {
   const CameraLinkState& s = states_[camera];
-  if (!s.has_peer) return false;
+  // A time reference also goes to where an unsynchronised camera speaks from (time_peer); all
+  // else only to the pinned address.
+  const bool to_time_peer = type == wire::PayloadType::kTimeReference && s.has_time_peer &&
+                            !(s.has_peer && s.time_peer == s.peer);
+  if (!s.has_peer && !to_time_peer) return false;
   const auto sealed = sender_.seal(type, s.node_id, now_ns, now_ns, out_message_, payload_size);
   if (!sealed.ok()) return false;
   const std::span<const std::byte> whole(out_message_.data(), sealed.value);
@@ -201,7 +210,8 @@ bool CameraIntake::send(std::size_t camera, wire::PayloadType type, std::size_t 
     const auto w = wire::write_fragment(whole, f, out_datagram_.size(), out_datagram_);
     if (!w.ok()) return false;
     const std::span<const std::byte> d(out_datagram_.data(), w.value);
-    all = port_->send_to(d, s.peer).status == hal::LinkStatus::kOk && all;
+    if (s.has_peer) all = port_->send_to(d, s.peer).status == hal::LinkStatus::kOk && all;
+    if (to_time_peer) all = port_->send_to(d, s.time_peer).status == hal::LinkStatus::kOk && all;
   }
   return all;
 }

@@ -46,6 +46,12 @@ struct CameraLinkState {
   std::uint16_t node_id = 0;
   bool has_peer = false;
   hal::UdpEndpoint peer;
+  // Where the camera's newest message that was valid but for its time came from: a
+  // camera without a time reference stamps with its own clock, so none of its messages is
+  // accepted (and it is never pinned) until it is told the time. Time references go there too,
+  // nothing else (PROTOCOL.md 5.8).
+  bool has_time_peer = false;
+  hal::UdpEndpoint time_peer;
   bool has_frame = false;
   CameraFrame frame;
   std::uint64_t consumed = 0;  // frame.number the cycle last took

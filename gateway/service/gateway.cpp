@@ -150,7 +150,7 @@ void Gateway::talk_to_cameras(std::uint64_t now) {
   const bool resend_config = now - last_config_ns_ >= kSecond / 4 || last_config_ns_ == 0;
   for (std::size_t i = 0; i < completers_.size(); ++i) {
     const CameraLinkState& s = intake_->state(i);
-    if (!s.has_peer) continue;
+    if (!s.has_peer && !s.has_time_peer) continue;
     if (new_joints) {
       const pipeline::RobotJoints& j = joints_.newest();
       wire::RobotStateInfo info{j.measured_ns, j.sequence, static_cast<std::uint32_t>(j.dof)};

@@ -83,6 +83,15 @@ Endpoint::Endpoint(const EndpointConfig& config, std::span<std::byte> message_bu
                    std::span<std::uint64_t> fragment_bits)
     : config_(config), reassembler_(message_buffer, fragment_bits) {}
 
+// Rejected for its time stamp alone: the caller may see who sent it (a sender without a time
+// reference yet stamps with its own clock, and needs to be told the time).
+Reception Endpoint::timing_only(Fault f, const MessageHeader& h) {
+  Reception r = reject(f);
+  r.header = h;
+  r.timing_only = true;
+  return r;
+}
+
 Reception Endpoint::reject(Fault f, Error e) {
   switch (f) {
     case Fault::kNone:
@@ -207,10 +216,10 @@ Reception Endpoint::complete(const FragmentHeader& f, std::uint64_t now_ns) {
   } else if (has_last_) {
     // A new session is a sender restart only if it is newer in time than what we accepted;
     // otherwise it is an old session's message arriving late.
-    if (h.send_ns <= last_send_ns_) return reject(Fault::kWrongOrder);
+    if (h.send_ns <= last_send_ns_) return timing_only(Fault::kWrongOrder, h);
     restart = true;
   }
-  if (delayed(h, now_ns)) return reject(Fault::kDelay);
+  if (delayed(h, now_ns)) return timing_only(Fault::kDelay, h);
 
   has_last_ = true;
   last_session_ = h.session;

@@ -87,6 +87,9 @@ struct Reception {
   Fault fault = Fault::kNone;  // kNone: stored, or delivered when `message` is true
   Error error = Error::kOk;    // codec detail behind a fault, where there is one
   bool message = false;        // header and payload hold an accepted message
+  // Rejected for its time stamp alone (kDelay; kWrongOrder of a new session stamped before the
+  // last accepted message): otherwise valid, and `header` is set.
+  bool timing_only = false;
   MessageHeader header{};
   std::span<const std::byte> payload{};  // in the endpoint's buffer; valid until its next receive
   std::uint32_t lost_before = 0;         // messages missing right before this one (sequence gap)
@@ -117,6 +120,7 @@ class Endpoint {
 
  private:
   Reception reject(Fault f, Error e = Error::kOk);
+  Reception timing_only(Fault f, const MessageHeader& h);
   Reception complete(const FragmentHeader& f, std::uint64_t now_ns);
   bool delayed(const MessageHeader& h, std::uint64_t now_ns) const;
 

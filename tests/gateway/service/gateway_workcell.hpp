@@ -195,6 +195,20 @@ class GatewayWorkcell {
     c.cycle = std::make_unique<firmware::CameraCycle>(*c.source, via ? *via : *c.link, clock_,
                                                       *c.pipeline, c.capacity, cc, nullptr, 4096);
   }
+  // Camera i's firmware restarts on a board of its own: frames from `source`, time from `clock`
+  // (both wrapping the camera's own), sending through `link` (another address than before;
+  // tests/gateway/service/test_gateway_unsynchronised.cpp).
+  void restart_camera_on(std::size_t i, hal::FrameSource& source, hal::Clock& clock,
+                         hal::DatagramLink& link) {
+    SimCamera& c = cameras_[i];
+    c.config.session += 1000;
+    c.cycle.reset();
+    c.cycle = std::make_unique<firmware::CameraCycle>(source, link, clock, *c.pipeline, c.capacity,
+                                                      c.config, nullptr, 4096);
+  }
+  std::uint16_t gateway_port() const { return gateway_->local_port(); }
+  hal::FrameSource& camera_source(std::size_t i) { return *cameras_[i].source; }
+  hal::Clock& clock() { return clock_; }
   const sim::Scenario& scenario() const { return world_.scenario(); }
   Gateway& gateway() { return *gateway_; }
   std::size_t speed_limits_received() const { return limits_; }

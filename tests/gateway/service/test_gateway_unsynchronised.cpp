@@ -2,7 +2,9 @@
 // (PROTOCOL.md 5.8); before that the stamp is its own clock, and the fusion could not grow the
 // frame's pieces by their true age. Such frames carry frame flag bit 3: the real camera cycle
 // sets it, and the real gateway holds protective stop (fault camera_unsynchronised, camera state
-// unsynchronised) while a camera's newest frame is one, with no cycle in monitoring.
+// unsynchronised) while a camera's newest frame is one, with no cycle in monitoring. A camera
+// whose clock is far from the gateway's (another board, booted at another time) is told the time
+// although none of its messages is accepted yet, and then runs normally.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -48,6 +50,43 @@ class ReferenceBlocker final : public hal::DatagramLink {
                static_cast<unsigned>(wire::PayloadType::kTimeReference);
   }
   hal::DatagramLink& inner_;
+};
+
+// A board whose clock reads `offset_ns` off the gateway's (another boot time): its time and its
+// frames' capture stamps.
+class BoardClock final : public hal::Clock {
+ public:
+  BoardClock(hal::Clock& inner, std::int64_t offset_ns) : inner_(inner), offset_(offset_ns) {}
+  std::uint64_t now_ns() const override { return shifted(inner_.now_ns(), offset_); }
+  void sleep_until(std::uint64_t t_ns) override { inner_.sleep_until(shifted(t_ns, -offset_)); }
+  static std::uint64_t shifted(std::uint64_t t, std::int64_t by) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + by);
+  }
+
+ private:
+  hal::Clock& inner_;
+  std::int64_t offset_;
+};
+class BoardSource final : public hal::FrameSource {
+ public:
+  BoardSource(hal::FrameSource& inner, std::int64_t offset_ns)
+      : inner_(inner), offset_(offset_ns) {}
+  const hal::SourceInfo& info() const override { return inner_.info(); }
+  hal::CaptureResult dequeue(std::uint64_t timeout_ns) override {
+    hal::CaptureResult r = inner_.dequeue(timeout_ns);
+    if (r.frame != nullptr) r.frame->capture_ns = BoardClock::shifted(r.frame->capture_ns, offset_);
+    return r;
+  }
+  void enqueue(hal::Frame& frame) override {
+    frame.capture_ns = BoardClock::shifted(frame.capture_ns, -offset_);
+    inner_.enqueue(frame);
+  }
+  hal::SourceStats stats() const override { return inner_.stats(); }
+  std::string_view last_error() const override { return inner_.last_error(); }
+
+ private:
+  hal::FrameSource& inner_;
+  std::int64_t offset_;
 };
 
 struct Stretch {
@@ -101,6 +140,29 @@ TEST(GatewayUnsynchronised, ACameraWithoutATimeReferenceStopsTheRobotUntilItHasO
   const Stretch synced = run(cell, 0.8);
   EXPECT_GT(synced.monitoring, 20) << "recovery_s is 0 in this workcell";
   EXPECT_EQ(synced.state, "ok");
+}
+
+// The gateway accepts nothing stamped more than 1 s off its clock (the black channel's delay
+// check), and a camera is pinned to its address by its first accepted message. A board booted at
+// another time than the gateway stamps with its own clock until told the time, so before the
+// gateway sent time references only to pinned cameras, neither ever happened: protective stop
+// for good. A message valid but for its time now tells the gateway where to send the time.
+TEST(GatewayUnsynchronised, ACameraWhoseClockIsFarFromTheGatewaysIsToldTheTime) {
+  for (const std::int64_t offset : {std::int64_t{-50'000'000'000}, std::int64_t{50'000'000'000}}) {
+    GatewayWorkcell cell(kScenario);
+    EXPECT_GT(run(cell, 1.0).monitoring, 20);
+    BoardClock clock(cell.clock(), offset);
+    BoardSource source(cell.camera_source(kCamera), offset);
+    std::string error;
+    const auto link =
+        hal::UdpLink::open({{127, 0, 0, 1}, 0}, {{127, 0, 0, 1}, cell.gateway_port()}, 1472, error);
+    ASSERT_TRUE(link) << error;
+    cell.restart_camera_on(kCamera, source, clock, *link);
+    const Stretch after = run(cell, 1.0);
+    EXPECT_EQ(after.state, "ok") << offset;
+    EXPECT_GT(after.monitoring, 20) << offset;
+    EXPECT_EQ(cell.gateway().intake().state(kCamera).peer.port, link->local_port()) << offset;
+  }
 }
 
 }  // namespace

@@ -232,7 +232,14 @@ TEST(Receiver, Delay) {
   Link l(c);
   const std::uint64_t now = 1000 * kMs;
   EXPECT_TRUE(l.send(distance_message(3, 1, 0, now - 20 * kMs), now).message);  // at the bound
-  EXPECT_EQ(l.send(distance_message(3, 1, 1, now - 20 * kMs - 1), now).fault, Fault::kDelay);
+  const Reception late = l.send(distance_message(3, 1, 1, now - 20 * kMs - 1), now);
+  EXPECT_EQ(late.fault, Fault::kDelay);
+  // Valid but for its time: the caller learns who sent it (a sender that cannot date its
+  // messages yet is told the time: PROTOCOL.md 5.8).
+  EXPECT_TRUE(late.timing_only);
+  EXPECT_FALSE(late.message);
+  EXPECT_EQ(late.header.source, 3u);
+  EXPECT_EQ(late.header.sequence, 1u);
   EXPECT_EQ(l.send(distance_message(3, 1, 2, now + 2 * kMs + 1), now).fault, Fault::kDelay);
   EXPECT_TRUE(l.send(distance_message(3, 1, 3, now + 2 * kMs), now).message);
   // Capture too old although sent recently.
@@ -286,9 +293,16 @@ TEST(Receiver, SenderRestartWithANewSession) {
   ASSERT_TRUE(r.message);
   EXPECT_TRUE(r.session_restart);
   EXPECT_EQ(l.stats().session_restarts, 1u);
-  // A late message of the old session (older in time) is not a restart.
-  EXPECT_EQ(l.send(distance_message(3, 1, 501, 15 * kMs), 20 * kMs).fault, Fault::kWrongOrder);
+  // A late message of the old session (older in time) is not a restart: wrong order, for its
+  // time stamp alone (a restarted sender not yet told the time looks the same).
+  const Reception old = l.send(distance_message(3, 1, 501, 15 * kMs), 20 * kMs);
+  EXPECT_EQ(old.fault, Fault::kWrongOrder);
+  EXPECT_TRUE(old.timing_only);
   EXPECT_TRUE(l.send(distance_message(3, 2, 1, 21 * kMs), 21 * kMs).message);
+  // Wrong order within a session is not about time.
+  const Reception repeated = l.send(distance_message(3, 2, 0, 22 * kMs), 22 * kMs);
+  EXPECT_EQ(repeated.fault, Fault::kWrongOrder);
+  EXPECT_FALSE(repeated.timing_only);
   EXPECT_EQ(l.ep->last_session(), 2u);
 }
 
