@@ -432,6 +432,12 @@ void Fusion::Impl::shadow(std::size_t k, const geo::Polytope* node, const geo::A
     const geo::Polytope* cur = e.poly;
     if (k > 0) {
       if (!e.bounds.intersects(nb)) continue;
+      // Every completion lies inside both boxes: if their overlap is farther from the zone than
+      // the contact, each one is detached (unknown) and adds nothing. Exact; saves the clips.
+      if (zone->valid &&
+          pipeline::zone_lower_bound(*zone, intersect_boxes(e.bounds, nb)) > cfg.shadow_contact_m) {
+        continue;
+      }
       if (budget_used >= cfg.max_fused_pieces) {
         shadow_complete = false;
         return;
@@ -445,8 +451,15 @@ void Fusion::Impl::shadow(std::size_t k, const geo::Polytope* node, const geo::A
       }
       cur = stack[k].poly.get();
     }
+    const geo::Aabb cb = k > 0 ? cur->bounds() : e.bounds;
+    if (zone->valid && pipeline::zone_lower_bound(*zone, cb) > cfg.shadow_contact_m) continue;
     if (k + 1 < used) {
-      shadow(k + 1, cur, k > 0 ? cur->bounds() : e.bounds, sh);
+      if (k > 0 && zone->valid) {
+        const geo::Polytope* part[] = {cur};
+        const pipeline::ZoneDistance pd = pipeline::minimum_distance(*zone, part);
+        if (pd.valid && pd.distance > cfg.shadow_contact_m) continue;
+      }
+      shadow(k + 1, cur, cb, sh);
       continue;
     }
     const geo::Polytope* one[] = {cur};
