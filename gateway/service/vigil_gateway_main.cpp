@@ -310,6 +310,9 @@ int main(int argc, char** argv) {
   std::uint32_t last_faults = ~0u;
   std::vector<std::uint32_t> logged_digest(config.cameras.size(), 0);  // per camera
   std::vector<std::uint32_t> logged_calibration(config.cameras.size(), 0);
+  std::vector<std::uint32_t> expected_calibration;  // of the gateway's copies of the camera files
+  for (const auto& cam : config.cameras)
+    expected_calibration.push_back(vigil::cam::calibration_digest(cam.file.model));
   while (!g_stop.load()) {
     if (g_reload.exchange(false)) {
       try {
@@ -339,27 +342,24 @@ int main(int argc, char** argv) {
                         r.has_distance ? r.distance_m : std::numeric_limits<double>::quiet_NaN(),
                         r.speed_limit, to_string(r.state)});
     }
+    // A camera's digest that is not the gateway's, once per new value (PROTOCOL.md 5.5.1, 5.5.2).
     for (std::size_t i = 0; i < r.cameras.size() && i < logged_digest.size(); ++i) {
       const vigil::gateway::CameraCycleStatus& c = r.cameras[i];
-      if (c.workcell_digest == 0 || c.workcell_digest == logged_digest[i]) continue;
-      logged_digest[i] = c.workcell_digest;
-      if (c.workcell_same) continue;
-      log->error(
-          "event=camera_workcell camera={} digest={:08x} expected={:08x} (the camera runs another "
-          "workcell than {}: protective stop until it runs this one)",
-          config.cameras[i].file.id, c.workcell_digest, config.workcell_digest, config.path);
-    }
-    for (std::size_t i = 0; i < r.cameras.size() && i < logged_calibration.size(); ++i) {
-      const vigil::gateway::CameraCycleStatus& c = r.cameras[i];
-      if (c.calibration_digest == 0 || c.calibration_digest == logged_calibration[i]) continue;
-      logged_calibration[i] = c.calibration_digest;
-      if (c.calibration_same) continue;
-      log->error(
-          "event=camera_calibration camera={} digest={:08x} expected={:08x} (the board runs "
-          "another calibration than {}: protective stop until it runs this one)",
-          config.cameras[i].file.id, c.calibration_digest,
-          vigil::cam::calibration_digest(config.cameras[i].file.model),
-          config.cameras[i].file.path);
+      const auto report = [&](const char* what, std::uint32_t digest, bool same,
+                              std::uint32_t& last, std::uint32_t expected,
+                              const std::string& file) {
+        if (digest == 0 || digest == last) return;
+        last = digest;
+        if (same) return;
+        log->error(
+            "event=camera_{} camera={} digest={:08x} expected={:08x} (the board runs another {} "
+            "than {}: protective stop until it runs this one)",
+            what, config.cameras[i].file.id, digest, expected, what, file);
+      };
+      report("workcell", c.workcell_digest, c.workcell_same, logged_digest[i],
+             config.workcell_digest, config.path);
+      report("calibration", c.calibration_digest, c.calibration_same, logged_calibration[i],
+             expected_calibration[i], config.cameras[i].file.path);
     }
     if (r.state != last_state || r.faults != last_faults) {
       log->info("event=state state={} faults={} latched={} limit={:.2f}", to_string(r.state),

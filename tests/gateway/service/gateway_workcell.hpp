@@ -55,6 +55,16 @@ struct SimCamera {
   pipeline::PipelineCapacity capacity;
 };
 
+// Whether datagram d is a valid fragment, and the first fragment (which holds the message header,
+// with its type) of a message of payload type t; h: its fragment header.
+inline bool first_fragment_of(std::span<const std::byte> d, wire::PayloadType t,
+                              wire::FragmentHeader& h) {
+  std::span<const std::byte> slice;
+  return wire::parse_fragment(d, h, slice) == wire::Error::kOk && h.index == 0 &&
+         slice.size() > wire::msg_layout::kType &&
+         std::to_integer<unsigned>(slice[wire::msg_layout::kType]) == static_cast<unsigned>(t);
+}
+
 // Forwards every datagram of a camera's link except the fragments of messages of one payload type
 // while `drop` is set (the message header, with its type, is at the start of fragment 0, which
 // the sender sends first): lost on the network, as far as the camera knows.
@@ -65,11 +75,7 @@ class MessageDropper final : public hal::DatagramLink {
     wire::FragmentHeader h;
     std::span<const std::byte> slice;
     if (drop && wire::parse_fragment(d, h, slice) == wire::Error::kOk) {
-      if (h.index == 0 && slice.size() > wire::msg_layout::kType &&
-          std::to_integer<unsigned>(slice[wire::msg_layout::kType]) ==
-              static_cast<unsigned>(type_)) {
-        dropping_.insert(h.sequence);
-      }
+      if (first_fragment_of(d, type_, h)) dropping_.insert(h.sequence);
       if (dropping_.count(h.sequence) != 0) {
         ++dropped;
         return {hal::LinkStatus::kOk, d.size()};

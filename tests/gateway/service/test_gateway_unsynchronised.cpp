@@ -43,11 +43,7 @@ class ReferenceBlocker final : public hal::DatagramLink {
  private:
   static bool is_reference(std::span<const std::byte> d) {
     wire::FragmentHeader h;
-    std::span<const std::byte> slice;
-    return wire::parse_fragment(d, h, slice) == wire::Error::kOk && h.index == 0 &&
-           slice.size() > wire::msg_layout::kType &&
-           std::to_integer<unsigned>(slice[wire::msg_layout::kType]) ==
-               static_cast<unsigned>(wire::PayloadType::kTimeReference);
+    return first_fragment_of(d, wire::PayloadType::kTimeReference, h);
   }
   hal::DatagramLink& inner_;
 };

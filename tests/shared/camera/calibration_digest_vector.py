@@ -3,10 +3,10 @@
 implementation (calibration_digest_reference.py), must be the digest the page states (which
 test_calibration_digest.cpp asserts for the C++ implementation).
 usage: calibration_digest_vector.py PROTOCOL.md"""
-import re
 import sys
 
 from calibration_digest_reference import calibration_digest
+from protocol_vector import check
 
 
 def main():
@@ -14,14 +14,7 @@ def main():
                            [-0.1, 0.01, 0.001, -0.002, 0.0],
                            [[1, 0, 0, 1.85], [0, -1, 0, -0.5], [0, 0, -1, 2.85]],
                            0.1, 7.5, 10.0)
-    with open(sys.argv[1], encoding="utf-8") as f:
-        m = re.search(r"example.s\s+calibration digest is `0x([0-9A-F]{8})`", f.read())
-    if not m:
-        print("PROTOCOL.md states no example calibration digest")
-        return 1
-    stated = int(m.group(1), 16)
-    print(f"computed 0x{d:08X}, PROTOCOL.md states 0x{stated:08X}")
-    return 0 if d == stated else 1
+    return check(d, sys.argv[1], "example's calibration digest is")
 
 
 if __name__ == "__main__":
