@@ -54,6 +54,21 @@ void ControlLink::poll(hal::DatagramLink& link, const hal::Clock& clock) {
 }
 
 void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {
+  if (r.timing_only && r.fault == wire::Fault::kWrongOrder &&
+      r.header.type == wire::PayloadType::kTimeReference &&
+      r.header.session != endpoint_->last_session()) {
+    const bool same = restart_count_ > 0 && r.header.session == restart_session_ &&
+                      r.header.sequence > restart_sequence_;
+    restart_count_ = same ? restart_count_ + 1 : 1;
+    restart_session_ = r.header.session;
+    restart_sequence_ = r.header.sequence;
+    if (restart_count_ >= kRestartEvidence) {
+      endpoint_->forget_sender();  // the next message of the new session is its first
+      restart_count_ = 0;
+      ++counters_.gateway_restarts;
+    }
+    return;
+  }
   if (!r.message) return;
   wire::Limits limits;
   limits.max_joints = static_cast<std::uint32_t>(dof_);

@@ -19,9 +19,10 @@ struct ControlCounters {
   std::uint64_t robot_states = 0;
   std::uint64_t configurations = 0;
   std::uint64_t time_references = 0;
-  std::uint64_t decode_errors = 0;    // accepted by the receiver but not decodable (never: the
-                                      // receiver validates payloads; counted for defence)
-  std::uint64_t bad_joint_count = 0;  // robot state with another number of joints than the model
+  std::uint64_t decode_errors = 0;     // accepted by the receiver but not decodable (never: the
+                                       // receiver validates payloads; counted for defence)
+  std::uint64_t bad_joint_count = 0;   // robot state with another number of joints than the model
+  std::uint64_t gateway_restarts = 0;  // new gateway sessions taken on a clock that went back
 };
 
 class ControlLink {
@@ -95,6 +96,14 @@ class ControlLink {
   std::uint64_t robot_local_ns_ = 0;
   wire::Configuration config_{};
   bool config_pending_ = false;
+  // A gateway restarted on a host that rebooted stamps on a clock that starts again near 0, so
+  // the receiver takes its new session for a late message of the old one (wrong order). After
+  // kRestartEvidence time references of one such session with rising sequence numbers (a live
+  // gateway, not a stray late message) the old session is forgotten and the new one taken.
+  static constexpr int kRestartEvidence = 3;
+  std::uint32_t restart_session_ = 0;
+  std::uint32_t restart_sequence_ = 0;
+  int restart_count_ = 0;
   bool synchronised_ = false;
   std::uint32_t time_base_id_ = 0;
   std::int64_t offset_ns_ = 0;         // the bound at offset_local_ns_

@@ -131,13 +131,14 @@ std::size_t CameraIntake::poll(std::uint64_t now_ns, std::size_t max_datagrams) 
       if (rx.timing_only) {
         s.has_time_peer = true;
         s.time_peer = from;
+        s.time_peer_ns = now_ns;
       }
       continue;
     }
     if (!rx.message) continue;  // a fragment stored
     s.has_peer = true;
     s.peer = from;
-    if (s.has_time_peer && from == s.time_peer) s.has_time_peer = false;  // pinned now
+    s.has_time_peer = false;  // pinned (here) now
     s.lost_messages += rx.lost_before;
     if (rx.session_restart) s.has_status = false;  // the old session's word is not the new one's
     if (rx.header.type == wire::PayloadType::kCameraStatus) {
@@ -198,7 +199,9 @@ bool CameraIntake::send(std::size_t camera, wire::PayloadType type, std::size_t 
   const CameraLinkState& s = states_[camera];
   // A time reference also goes to where an unsynchronised camera speaks from (time_peer); all
   // else only to the pinned address.
+  // It expires as a silent camera's pin does: nothing more of that kind from there.
   const bool to_time_peer = type == wire::PayloadType::kTimeReference && s.has_time_peer &&
+                            now_ns - s.time_peer_ns <= repin_after_ns_ &&
                             !(s.has_peer && s.time_peer == s.peer);
   if (!s.has_peer && !to_time_peer) return false;
   const auto sealed = sender_.seal(type, s.node_id, now_ns, now_ns, out_message_, payload_size);

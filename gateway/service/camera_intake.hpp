@@ -52,6 +52,7 @@ struct CameraLinkState {
   // nothing else (PROTOCOL.md 5.8).
   bool has_time_peer = false;
   hal::UdpEndpoint time_peer;
+  std::uint64_t time_peer_ns = 0;  // when; used for repin_after_ns (then no more references)
   bool has_frame = false;
   CameraFrame frame;
   std::uint64_t consumed = 0;  // frame.number the cycle last took

@@ -206,6 +206,7 @@ Reception Endpoint::complete(const FragmentHeader& f, std::uint64_t now_ns) {
     return reject(fault_of(e), e);
   }
 
+  if (has_retired_ && h.session == retired_session_) return reject(Fault::kWrongOrder);
   std::uint32_t lost = 0;
   bool restart = false;
   if (has_last_ && h.session == last_session_) {

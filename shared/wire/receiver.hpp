@@ -117,6 +117,16 @@ class Endpoint {
   std::uint64_t last_accepted_ns() const { return last_accepted_ns_; }  // receiver's clock
   std::uint32_t last_sequence() const { return last_sequence_; }
   std::uint32_t last_session() const { return last_session_; }
+  // Forgets the sender's session and sequence: its next valid message is taken as a first one,
+  // and the forgotten session is retired (its messages are out of order from now on). For a
+  // sender known by other evidence to have restarted on a clock that went back.
+  void forget_sender() {
+    if (has_last_) {
+      has_retired_ = true;
+      retired_session_ = last_session_;
+    }
+    has_last_ = false;
+  }
 
  private:
   Reception reject(Fault f, Error e = Error::kOk);
@@ -128,6 +138,8 @@ class Endpoint {
   Reassembler reassembler_;
   LinkStats stats_;
   bool has_last_ = false;
+  bool has_retired_ = false;
+  std::uint32_t retired_session_ = 0;
   std::uint32_t last_session_ = 0;
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_send_ns_ = 0;

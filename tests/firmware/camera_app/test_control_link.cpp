@@ -150,6 +150,53 @@ class SlowLink : public FakeLink {
 // Two references in one drain, the second sealed while the first was being read: each is dated
 // when it was read, so neither bound exceeds the true offset. Dated by one reading before the
 // drain, the second's bound would lie 10 ms above it, and the camera keeps the largest.
+// A gateway restarted on a rebooted host stamps on a clock that began again near 0: its new
+// session looks older than the last accepted message, and the receiver takes it for a late
+// message of the old session (wrong order). Three of its time references with rising sequence
+// numbers are evidence of a live gateway: the camera then takes the new session and its time.
+TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferences) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
+    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
+                                  [&](std::span<std::byte> out) {
+                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
+                                  }));
+  };
+  wire::Sender before(kGateway, 77);
+  reference(before, 50'000'000'000, 1);  // the gateway ran 50 s; the camera's clock reads 1 s
+  control.poll(link, posix::ManualClock(1'000'000'000));
+  ASSERT_TRUE(control.synchronised());
+  EXPECT_EQ(control.to_system_time(1'000'000'000), 50'000'000'000u);
+
+  // Rebooted: 3 s on its clock while the camera's reads 2 s.
+  wire::Sender after(kGateway, 78);
+  reference(after, 3'000'000'000, 2);
+  reference(after, 3'010'000'000, 2);
+  control.poll(link, posix::ManualClock(2'000'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 0u);
+  EXPECT_EQ(control.counters().time_references, 1u) << "still the old time base";
+  // A stray late message of yet another session does not count towards it.
+  wire::Sender stray(kGateway, 79);
+  reference(stray, 2'500'000'000, 3);
+  reference(after, 3'020'000'000, 2);  // the count starts over at 1
+  reference(after, 3'030'000'000, 2);
+  control.poll(link, posix::ManualClock(2'030'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 0u);
+  reference(after, 3'040'000'000, 2);  // third in a row: the old session is forgotten
+  reference(after, 3'050'000'000, 2);  // taken as the new session's first
+  control.poll(link, posix::ManualClock(2'050'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 1u);
+  EXPECT_EQ(control.counters().time_references, 2u);
+  EXPECT_EQ(control.to_system_time(2'050'000'000), 3'050'000'000u);
+  // The old session is retired: a late message of it, stamped later on the old clock (which the
+  // receiver would otherwise take for yet another restart), is out of order.
+  reference(before, 50'100'000'000, 1);
+  control.poll(link, posix::ManualClock(2'060'000'000));
+  EXPECT_EQ(control.counters().time_references, 2u);
+  EXPECT_EQ(control.to_system_time(2'050'000'000), 3'050'000'000u);
+}
+
 TEST(ControlLink, EachReferenceIsDatedWhenItWasRead) {
   constexpr std::uint64_t kTrue = 1'000'000'000;
   posix::ManualClock clock(5'000'000'000);

@@ -98,6 +98,37 @@ TEST(CameraIntake, FramesArriveAndTheCameraIsPinned) {
   EXPECT_FALSE(in.send_time_reference(1, t, 5000));  // camera 2 never spoke: no address
 }
 
+// A camera not yet told the time stamps with its own clock: its messages are delayed (section 6),
+// so it is not pinned, but it is told the time there (nothing else), until it is pinned, or for
+// as long as a silent camera keeps its pin (then it must speak again).
+TEST(CameraIntake, ACameraThatCannotDateItsMessagesIsToldTheTimeOnly) {
+  GatewayConfig g = load_gateway_config(kDir + "/gateway.yaml");
+  constexpr std::uint64_t kS = 1'000'000'000;
+  CameraIntake in(g, 77, kS, kS);
+  Camera cam(in.local_port(), 1, 5);
+  const std::uint64_t now = 100 * kS;
+  cam.send_distance(1.0f, now - 50 * kS);  // its own clock: 50 s behind
+  drain(in, now);
+  EXPECT_EQ(in.take_frame(0), nullptr);
+  EXPECT_FALSE(in.state(0).has_peer);
+  EXPECT_TRUE(in.state(0).has_time_peer);
+  EXPECT_EQ(in.stats(0).delayed, 1u);
+  EXPECT_FALSE(in.send_robot_state(0, {now, 1, 6}, std::vector<double>(6, 0.0), now));
+  ASSERT_TRUE(in.send_time_reference(0, {now, 1, 1000}, now));
+  std::vector<std::byte> buf(1472);
+  ASSERT_TRUE(wait_readable(cam.link->native_handle()));
+  EXPECT_EQ(cam.link->receive(buf).status, hal::LinkStatus::kOk);
+  EXPECT_EQ(cam.link->receive(buf).status, hal::LinkStatus::kWouldBlock) << "one datagram only";
+  // Silent for longer than the repin time: no more references there.
+  EXPECT_FALSE(in.send_time_reference(0, {now + 2 * kS, 1, 1000}, now + 2 * kS));
+  // Told the time, it speaks on the gateway's clock: pinned, the time peer gone.
+  cam.send_distance(1.0f, now + 2 * kS);
+  drain(in, now + 2 * kS);
+  EXPECT_NE(in.take_frame(0), nullptr);
+  EXPECT_TRUE(in.state(0).has_peer);
+  EXPECT_FALSE(in.state(0).has_time_peer);
+}
+
 TEST(CameraIntake, DepthThresholdsAreKeptApartFromFrames) {
   GatewayConfig g = load_gateway_config(kDir + "/gateway.yaml");
   ASSERT_EQ(g.cameras[0].file.model.type, cam::SensorType::kPmd);
