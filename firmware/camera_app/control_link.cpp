@@ -54,16 +54,25 @@ void ControlLink::poll(hal::DatagramLink& link, const hal::Clock& clock) {
 }
 
 void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {
+  if (r.message) {  // the current session speaks: no restart
+    restart_count_ = 0;
+    accepted_local_ns_ = local_now_ns;
+  }
   if (r.timing_only && r.fault == wire::Fault::kWrongOrder &&
-      r.header.type == wire::PayloadType::kTimeReference &&
-      r.header.session != endpoint_->last_session()) {
+      r.header.type == wire::PayloadType::kTimeReference) {
+    // Only while the current session is silent: late or repeated messages of an old session
+    // while the gateway lives must not retire the live one.
+    // On the local clock: the receiver's time base changes with the first reference.
+    const bool silent =
+        local_now_ns - std::min(local_now_ns, accepted_local_ns_) > kGatewaySilenceNs;
     const bool same = restart_count_ > 0 && r.header.session == restart_session_ &&
                       r.header.sequence > restart_sequence_;
-    restart_count_ = same ? restart_count_ + 1 : 1;
+    restart_count_ = silent ? (same ? restart_count_ + 1 : 1) : 0;
     restart_session_ = r.header.session;
     restart_sequence_ = r.header.sequence;
     if (restart_count_ >= kRestartEvidence) {
-      endpoint_->forget_sender();  // the next message of the new session is its first
+      endpoint_->forget_sender(restart_session_);  // its next message is its first
+      synchronised_ = false;                       // the offset was one of the old time base
       restart_count_ = 0;
       ++counters_.gateway_restarts;
     }

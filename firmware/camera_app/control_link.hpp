@@ -97,10 +97,14 @@ class ControlLink {
   wire::Configuration config_{};
   bool config_pending_ = false;
   // A gateway restarted on a host that rebooted stamps on a clock that starts again near 0, so
-  // the receiver takes its new session for a late message of the old one (wrong order). After
-  // kRestartEvidence time references of one such session with rising sequence numbers (a live
-  // gateway, not a stray late message) the old session is forgotten and the new one taken.
+  // the receiver takes its new session for a late message of the old one (wrong order). While
+  // the current session has been silent for kGatewaySilenceNs (the gateway sends a time
+  // reference every cycle), kRestartEvidence time references of one such session with rising
+  // sequence numbers (a live gateway, not stray late messages) make the old session forgotten and
+  // retired, and the new one taken, with its time from its first reference.
   static constexpr int kRestartEvidence = 3;
+  static constexpr std::uint64_t kGatewaySilenceNs = 500'000'000;
+  std::uint64_t accepted_local_ns_ = 0;  // local time of the last accepted message
   std::uint32_t restart_session_ = 0;
   std::uint32_t restart_sequence_ = 0;
   int restart_count_ = 0;

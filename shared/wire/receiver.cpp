@@ -207,6 +207,7 @@ Reception Endpoint::complete(const FragmentHeader& f, std::uint64_t now_ns) {
   }
 
   if (has_retired_ && h.session == retired_session_) return reject(Fault::kWrongOrder);
+  if (has_expected_ && h.session != expected_session_) return reject(Fault::kWrongOrder);
   std::uint32_t lost = 0;
   bool restart = false;
   if (has_last_ && h.session == last_session_) {
@@ -223,6 +224,7 @@ Reception Endpoint::complete(const FragmentHeader& f, std::uint64_t now_ns) {
   if (delayed(h, now_ns)) return timing_only(Fault::kDelay, h);
 
   has_last_ = true;
+  has_expected_ = false;
   last_session_ = h.session;
   last_sequence_ = h.sequence;
   last_send_ns_ = h.send_ns;

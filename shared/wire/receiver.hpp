@@ -117,15 +117,18 @@ class Endpoint {
   std::uint64_t last_accepted_ns() const { return last_accepted_ns_; }  // receiver's clock
   std::uint32_t last_sequence() const { return last_sequence_; }
   std::uint32_t last_session() const { return last_session_; }
-  // Forgets the sender's session and sequence: its next valid message is taken as a first one,
-  // and the forgotten session is retired (its messages are out of order from now on). For a
-  // sender known by other evidence to have restarted on a clock that went back.
-  void forget_sender() {
+  // Forgets the sender's session and sequence and takes `next_session`'s next valid message as a
+  // first one; until then every other session is out of order, and the forgotten one stays so
+  // (retired). For a sender known by other evidence to have restarted, as next_session, on a
+  // clock that went back.
+  void forget_sender(std::uint32_t next_session) {
     if (has_last_) {
       has_retired_ = true;
       retired_session_ = last_session_;
     }
     has_last_ = false;
+    has_expected_ = true;
+    expected_session_ = next_session;
   }
 
  private:
@@ -140,6 +143,8 @@ class Endpoint {
   bool has_last_ = false;
   bool has_retired_ = false;
   std::uint32_t retired_session_ = 0;
+  bool has_expected_ = false;  // forget_sender(): only this session may come next
+  std::uint32_t expected_session_ = 0;
   std::uint32_t last_session_ = 0;
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_send_ns_ = 0;

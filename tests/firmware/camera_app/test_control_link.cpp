@@ -184,6 +184,8 @@ TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferenc
   control.poll(link, posix::ManualClock(2'030'000'000));
   EXPECT_EQ(control.counters().gateway_restarts, 0u);
   reference(after, 3'040'000'000, 2);  // third in a row: the old session is forgotten
+  wire::Sender earlier(kGateway, 80);  // a late message of a session before both: not taken
+  reference(earlier, 60'000'000'000, 4);
   reference(after, 3'050'000'000, 2);  // taken as the new session's first
   control.poll(link, posix::ManualClock(2'050'000'000));
   EXPECT_EQ(control.counters().gateway_restarts, 1u);
@@ -195,6 +197,33 @@ TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferenc
   control.poll(link, posix::ManualClock(2'060'000'000));
   EXPECT_EQ(control.counters().time_references, 2u);
   EXPECT_EQ(control.to_system_time(2'050'000'000), 3'050'000'000u);
+}
+
+// A gateway that restarted normally (its clock went on): late or repeated messages of its old
+// session look like that evidence too, but the current session is not silent, so it stays.
+TEST(ControlLink, LateMessagesOfAnOldSessionDoNotRetireALiveGateway) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
+    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
+                                  [&](std::span<std::byte> out) {
+                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
+                                  }));
+  };
+  wire::Sender old_session(kGateway, 77);
+  wire::Sender live(kGateway, 78);
+  reference(live, 10'000'000'000, 2);
+  control.poll(link, posix::ManualClock(1'000'000'000));
+  ASSERT_TRUE(control.synchronised());
+  for (int i = 0; i < 5; ++i) {  // a burst of the old session's, 10 ms apart
+    reference(old_session, 9'000'000'000 + static_cast<std::uint64_t>(i) * 10'000'000, 1);
+    control.poll(link,
+                 posix::ManualClock(1'100'000'000 + static_cast<std::uint64_t>(i) * 10'000'000));
+  }
+  EXPECT_EQ(control.counters().gateway_restarts, 0u);
+  reference(live, 10'200'000'000, 2);
+  control.poll(link, posix::ManualClock(1'200'000'000));
+  EXPECT_EQ(control.counters().time_references, 2u) << "the live session is still taken";
 }
 
 TEST(ControlLink, EachReferenceIsDatedWhenItWasRead) {
