@@ -73,6 +73,7 @@ void ControlLink::handle(const wire::Reception& r, std::uint64_t local_now_ns) {
     if (restart_count_ >= kRestartEvidence) {
       endpoint_->forget_sender(restart_session_);  // its next message is its first
       synchronised_ = false;                       // the offset was one of the old time base
+      robot_ = pipeline::RobotJoints{};            // stamped on it too
       restart_count_ = 0;
       ++counters_.gateway_restarts;
     }

@@ -207,7 +207,9 @@ Reception Endpoint::complete(const FragmentHeader& f, std::uint64_t now_ns) {
   }
 
   if (has_retired_ && h.session == retired_session_) return reject(Fault::kWrongOrder);
-  if (has_expected_ && h.session != expected_session_) return reject(Fault::kWrongOrder);
+  // Another session than the one expected after forget_sender(): a question of which sender
+  // restarted, so its caller may weigh it as evidence again (a gateway in a restart loop).
+  if (has_expected_ && h.session != expected_session_) return timing_only(Fault::kWrongOrder, h);
   std::uint32_t lost = 0;
   bool restart = false;
   if (has_last_ && h.session == last_session_) {

@@ -88,7 +88,8 @@ struct Reception {
   Error error = Error::kOk;    // codec detail behind a fault, where there is one
   bool message = false;        // header and payload hold an accepted message
   // Rejected for its time stamp alone (kDelay; kWrongOrder of a new session stamped before the
-  // last accepted message): otherwise valid, and `header` is set.
+  // last accepted message, or of another session than forget_sender() named): otherwise valid,
+  // and `header` is set.
   bool timing_only = false;
   MessageHeader header{};
   std::span<const std::byte> payload{};  // in the endpoint's buffer; valid until its next receive

@@ -147,13 +147,11 @@ class SlowLink : public FakeLink {
   posix::ManualClock& clock_;
 };
 
-// Two references in one drain, the second sealed while the first was being read: each is dated
-// when it was read, so neither bound exceeds the true offset. Dated by one reading before the
-// drain, the second's bound would lie 10 ms above it, and the camera keeps the largest.
 // A gateway restarted on a rebooted host stamps on a clock that began again near 0: its new
 // session looks older than the last accepted message, and the receiver takes it for a late
 // message of the old session (wrong order). Three of its time references with rising sequence
-// numbers are evidence of a live gateway: the camera then takes the new session and its time.
+// numbers, while the old session is silent, are evidence of a live gateway: the camera then takes
+// the new session and its time.
 TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferences) {
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
@@ -184,11 +182,14 @@ TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferenc
   control.poll(link, posix::ManualClock(2'030'000'000));
   EXPECT_EQ(control.counters().gateway_restarts, 0u);
   reference(after, 3'040'000'000, 2);  // third in a row: the old session is forgotten
+  control.poll(link, posix::ManualClock(2'040'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 1u);
+  EXPECT_FALSE(control.synchronised()) << "the old offset is not the new gateway's";
+  EXPECT_EQ(control.to_system_time(2'040'000'000), 2'040'000'000u);
   wire::Sender earlier(kGateway, 80);  // a late message of a session before both: not taken
   reference(earlier, 60'000'000'000, 4);
   reference(after, 3'050'000'000, 2);  // taken as the new session's first
   control.poll(link, posix::ManualClock(2'050'000'000));
-  EXPECT_EQ(control.counters().gateway_restarts, 1u);
   EXPECT_EQ(control.counters().time_references, 2u);
   EXPECT_EQ(control.to_system_time(2'050'000'000), 3'050'000'000u);
   // The old session is retired: a late message of it, stamped later on the old clock (which the
@@ -197,6 +198,35 @@ TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferenc
   control.poll(link, posix::ManualClock(2'060'000'000));
   EXPECT_EQ(control.counters().time_references, 2u);
   EXPECT_EQ(control.to_system_time(2'050'000'000), 3'050'000'000u);
+}
+
+// A gateway in a restart loop: the session the camera chose dies before it spoke again, and the
+// next one gives the same evidence; the camera must not wait for the dead one for ever.
+TEST(ControlLink, AGatewayThatRestartsAgainIsTakenToo) {
+  FakeLink link;
+  ControlLink control(kCamera, kGateway, 1472, 6);
+  auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
+    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
+                                  [&](std::span<std::byte> out) {
+                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
+                                  }));
+  };
+  wire::Sender first(kGateway, 77);
+  reference(first, 50'000'000'000, 1);
+  control.poll(link, posix::ManualClock(1'000'000'000));
+  ASSERT_TRUE(control.synchronised());
+  wire::Sender crashed(kGateway, 78);  // three references, then it dies
+  for (int i = 0; i < 3; ++i)
+    reference(crashed, 3'000'000'000 + static_cast<std::uint64_t>(i) * 10'000'000, 2);
+  control.poll(link, posix::ManualClock(2'000'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 1u);
+  wire::Sender next(kGateway, 79);
+  for (int i = 0; i < 4; ++i)
+    reference(next, 5'000'000'000 + static_cast<std::uint64_t>(i) * 10'000'000, 3);
+  control.poll(link, posix::ManualClock(3'000'000'000));
+  EXPECT_EQ(control.counters().gateway_restarts, 2u);
+  ASSERT_TRUE(control.synchronised());
+  EXPECT_EQ(control.to_system_time(3'000'000'000), 5'030'000'000u);
 }
 
 // A gateway that restarted normally (its clock went on): late or repeated messages of its old
@@ -226,6 +256,9 @@ TEST(ControlLink, LateMessagesOfAnOldSessionDoNotRetireALiveGateway) {
   EXPECT_EQ(control.counters().time_references, 2u) << "the live session is still taken";
 }
 
+// Two references in one drain, the second sealed while the first was being read: each is dated
+// when it was read, so neither bound exceeds the true offset. Dated by one reading before the
+// drain, the second's bound would lie 10 ms above it, and the camera keeps the largest.
 TEST(ControlLink, EachReferenceIsDatedWhenItWasRead) {
   constexpr std::uint64_t kTrue = 1'000'000'000;
   posix::ManualClock clock(5'000'000'000);
