@@ -31,6 +31,15 @@ std::vector<test::Bytes> robot_state(wire::Sender& s, std::uint32_t seq, double 
                            });
 }
 
+// A time reference sealed and read as `gateway_now` on the gateway's clock, time base `base`.
+void queue_reference(FakeLink& link, wire::Sender& gw, std::uint64_t gateway_now,
+                     std::uint32_t base) {
+  queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
+                                [&](std::span<std::byte> out) {
+                                  return wire::encode_time_reference({gateway_now, base, 0}, out);
+                                }));
+}
+
 TEST(ControlLink, TakesRobotStateConfigurationAndTime) {
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
@@ -156,10 +165,7 @@ TEST(ControlLink, AGatewayRestartedOnAClockThatWentBackIsTakenAfterThreeReferenc
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
   auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
-    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
-                                  [&](std::span<std::byte> out) {
-                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
-                                  }));
+    queue_reference(link, gw, gateway_now, base);
   };
   wire::Sender before(kGateway, 77);
   reference(before, 50'000'000'000, 1);  // the gateway ran 50 s; the camera's clock reads 1 s
@@ -206,10 +212,7 @@ TEST(ControlLink, AGatewayThatRestartsAgainIsTakenToo) {
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
   auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
-    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
-                                  [&](std::span<std::byte> out) {
-                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
-                                  }));
+    queue_reference(link, gw, gateway_now, base);
   };
   wire::Sender first(kGateway, 77);
   reference(first, 50'000'000'000, 1);
@@ -235,10 +238,7 @@ TEST(ControlLink, LateMessagesOfAnOldSessionDoNotRetireALiveGateway) {
   FakeLink link;
   ControlLink control(kCamera, kGateway, 1472, 6);
   auto reference = [&](wire::Sender& gw, std::uint64_t gateway_now, std::uint32_t base) {
-    queue(link, gateway_datagrams(gw, wire::PayloadType::kTimeReference, kCamera, gateway_now,
-                                  [&](std::span<std::byte> out) {
-                                    return wire::encode_time_reference({gateway_now, base, 0}, out);
-                                  }));
+    queue_reference(link, gw, gateway_now, base);
   };
   wire::Sender old_session(kGateway, 77);
   wire::Sender live(kGateway, 78);
