@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "shared/camera/calibration_digest.hpp"
+#include "tests/shared/camera/digest_test_util.hpp"
 
 namespace vigil::cam {
 namespace {
@@ -29,12 +30,7 @@ CameraModel example() {
   return m;
 }
 
-std::int64_t i64_at(const std::vector<std::byte>& b, std::size_t at) {
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i)
-    v = (v << 8) | std::to_integer<std::uint64_t>(b[at + static_cast<std::size_t>(i)]);
-  return static_cast<std::int64_t>(v);
-}
+using test::i64_at;
 
 TEST(CalibrationDigest, TheProtocolPagesExample) {
   const std::vector<std::byte> b = calibration_digest_bytes(example());

@@ -13,6 +13,7 @@
 #include "shared/camera/workcell_digest.hpp"
 #include "shared/config/error.hpp"
 #include "shared/wire/crc32c.hpp"
+#include "tests/shared/camera/digest_test_util.hpp"
 
 namespace vigil::cam {
 namespace {
@@ -31,12 +32,7 @@ Workcell example() {
   return w;
 }
 
-std::int64_t i64_at(const std::vector<std::byte>& b, std::size_t at) {
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i)
-    v = (v << 8) | std::to_integer<std::uint64_t>(b[at + static_cast<std::size_t>(i)]);
-  return static_cast<std::int64_t>(v);
-}
+using test::i64_at;
 
 TEST(WorkcellDigest, TheProtocolPagesExample) {
   const std::vector<std::byte> b = workcell_digest_bytes(example(), kUrdf);
