@@ -112,6 +112,8 @@ class Gateway {
   bool set_camera_level(std::size_t camera, int level);
 
   const CameraIntake& intake() const { return *intake_; }
+  // The calibration digest camera i must send (of the gateway's copy of its file, 5.5.2).
+  std::uint32_t expected_calibration_digest(std::size_t i) const { return calibration_digests_[i]; }
   std::uint16_t local_port() const { return intake_->local_port(); }
   const ctl::GatewayReceiver& controller_receiver() const { return receiver_; }
   const GatewayConfig& config() const { return config_; }

@@ -47,7 +47,6 @@
 #include "hal/can/socketcan_transport.hpp"
 #include "hal/posix/lockstep_clock.hpp"
 #include "hal/posix/monotonic_clock.hpp"
-#include "shared/camera/calibration_digest.hpp"
 #include "shared/config/error.hpp"
 
 namespace {
@@ -310,9 +309,6 @@ int main(int argc, char** argv) {
   std::uint32_t last_faults = ~0u;
   std::vector<std::uint32_t> logged_digest(config.cameras.size(), 0);  // per camera
   std::vector<std::uint32_t> logged_calibration(config.cameras.size(), 0);
-  std::vector<std::uint32_t> expected_calibration;  // of the gateway's copies of the camera files
-  for (const auto& cam : config.cameras)
-    expected_calibration.push_back(vigil::cam::calibration_digest(cam.file.model));
   while (!g_stop.load()) {
     if (g_reload.exchange(false)) {
       try {
@@ -359,7 +355,7 @@ int main(int argc, char** argv) {
       report("workcell", c.workcell_digest, c.workcell_same, logged_digest[i],
              config.workcell_digest, config.path);
       report("calibration", c.calibration_digest, c.calibration_same, logged_calibration[i],
-             expected_calibration[i], config.cameras[i].file.path);
+             gw->expected_calibration_digest(i), config.cameras[i].file.path);
     }
     if (r.state != last_state || r.faults != last_faults) {
       log->info("event=state state={} faults={} latched={} limit={:.2f}", to_string(r.state),
